@@ -1,0 +1,268 @@
+"""The grid of the chart database: its axes, the default and quick grids, custom grids.
+
+This module is the one place where the tabulated grid is defined. A grid is five
+sorted axes, ``Q``, ``R``, ``S`` (log-spaced: the physics is multiplicative in them),
+``k`` and ``burst_psi`` (linear). Each axis also says the coordinate in which lookups
+interpolate along it (``log`` or ``linear``).
+
+A custom grid is a TOML file with one table per axis, either an explicit list or a
+range::
+
+    [Q]
+    start = 0.1
+    stop = 4.0
+    num = 30
+    scale = "log"       # or "linear"; the default is log for Q, R, S
+
+    [k]
+    values = [0.0, 0.25]
+
+Axes left out of the file take the default grid's values.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+#: Axis names, in the order of the table's dimensions.
+AXES: tuple[str, ...] = ("Q", "R", "S", "k", "burst_psi")
+
+#: The model's domain on each axis: (lowest value, lowest value excluded).
+DOMAIN: dict[str, tuple[float, bool]] = {
+    "Q": (0.0, False),
+    "R": (0.0, True),
+    "S": (0.0, True),
+    "k": (0.0, False),
+    "burst_psi": (0.0, False),
+}
+
+_DEFAULT_SCALE = {"Q": "log", "R": "log", "S": "log", "k": "linear", "burst_psi": "linear"}
+
+#: Default grid. Ranges from the issue (the study's charts lie well inside); the
+#: number of points per axis was chosen from the measured interpolation error against
+#: direct solves (README, "Table resolution").
+DEFAULT_SPEC: dict[str, dict[str, Any]] = {
+    "Q": {"start": 0.05, "stop": 4.0, "num": 41, "scale": "log"},
+    "R": {"start": 0.03, "stop": 0.6, "num": 31, "scale": "log"},
+    "S": {"start": 1.5, "stop": 40.0, "num": 21, "scale": "log"},
+    "k": {"start": 0.0, "stop": 0.5, "num": 5, "scale": "linear"},
+    "burst_psi": {"start": 0.0, "stop": 10.0, "num": 5, "scale": "linear"},
+}
+
+#: A small grid over the same ranges, for quick runs and tests.
+QUICK_SPEC: dict[str, dict[str, Any]] = {
+    "Q": {"start": 0.05, "stop": 4.0, "num": 9, "scale": "log"},
+    "R": {"start": 0.03, "stop": 0.6, "num": 7, "scale": "log"},
+    "S": {"start": 1.5, "stop": 40.0, "num": 5, "scale": "log"},
+    "k": {"start": 0.0, "stop": 0.5, "num": 2, "scale": "linear"},
+    "burst_psi": {"start": 0.0, "stop": 10.0, "num": 2, "scale": "linear"},
+}
+
+
+@dataclass(frozen=True)
+class Axis:
+    """One axis of the grid.
+
+    Attributes
+    ----------
+    name : str
+        One of :data:`AXES`.
+    values : tuple of float
+        Strictly increasing grid values (units of the quantity).
+    scale : str
+        ``"log"`` or ``"linear"``: the coordinate lookups interpolate in.
+    """
+
+    name: str
+    values: tuple[float, ...]
+    scale: str
+
+    @property
+    def array(self) -> np.ndarray:
+        """The values as a float64 array."""
+        return np.asarray(self.values, dtype=np.float64)
+
+
+def _axis_from_spec(name: str, spec: Any) -> Axis:
+    where = f"grid axis {name!r}"
+    if not isinstance(spec, dict):
+        msg = f"{where}: expected a table with `values` or `start`/`stop`/`num`, got {spec!r}"
+        raise ValueError(msg)
+    unknown = set(spec) - {"values", "start", "stop", "num", "scale"}
+    if unknown:
+        msg = f"{where}: unknown keys {sorted(unknown)}; allowed: values, start, stop, num, scale"
+        raise ValueError(msg)
+    scale = spec.get("scale", _DEFAULT_SCALE[name])
+    if scale not in ("log", "linear"):
+        msg = f"{where}: invalid scale {scale!r}; choose one of 'log', 'linear'"
+        raise ValueError(msg)
+    if "values" in spec:
+        try:
+            values = np.asarray(spec["values"], dtype=np.float64)
+        except (TypeError, ValueError):
+            msg = f"{where}: `values` must be a list of numbers, got {spec['values']!r}"
+            raise ValueError(msg) from None
+        if values.ndim != 1:
+            msg = f"{where}: `values` must be a flat list, got {spec['values']!r}"
+            raise ValueError(msg)
+    else:
+        missing = {"start", "stop", "num"} - set(spec)
+        if missing:
+            msg = f"{where}: give `values` or all of start, stop, num (missing {sorted(missing)})"
+            raise ValueError(msg)
+        num = spec["num"]
+        if isinstance(num, bool) or not isinstance(num, int) or num < 1:
+            msg = f"{where}: `num` must be an integer >= 1, got {num!r}"
+            raise ValueError(msg)
+        start, stop = float(spec["start"]), float(spec["stop"])
+        if scale == "log":
+            if not (start > 0 and stop > 0):
+                msg = f"{where}: a log axis needs start and stop > 0, got {start!r}, {stop!r}"
+                raise ValueError(msg)
+            values = np.geomspace(start, stop, num)
+        else:
+            values = np.linspace(start, stop, num)
+        values = np.round(values, 12)
+    if values.size == 0:
+        msg = f"{where}: the axis is empty"
+        raise ValueError(msg)
+    if not np.all(np.isfinite(values)):
+        msg = f"{where}: values must be finite, got {values.tolist()}"
+        raise ValueError(msg)
+    if values.size > 1 and not np.all(np.diff(values) > 0):
+        msg = (
+            f"{where}: values must be strictly increasing (sorted, no duplicates), "
+            f"got {values.tolist()}"
+        )
+        raise ValueError(msg)
+    low, low_open = DOMAIN[name]
+    if (values[0] <= low) if low_open else (values[0] < low):
+        rel = ">" if low_open else ">="
+        msg = f"{where}: values must be {rel} {low:g} (the model's domain), got {values[0]!r}"
+        raise ValueError(msg)
+    if scale == "log" and values[0] <= 0:
+        msg = f"{where}: a log-scale axis needs values > 0, got {values[0]!r}"
+        raise ValueError(msg)
+    return Axis(name, tuple(float(v) for v in values), scale)
+
+
+@dataclass(frozen=True)
+class Grid:
+    """The five axes of a chart database.
+
+    Attributes
+    ----------
+    axes : tuple of Axis
+        In the order of :data:`AXES`.
+    """
+
+    axes: tuple[Axis, ...]
+
+    @classmethod
+    def from_spec(cls, spec: dict[str, Any], base: dict[str, Any] | None = None) -> Grid:
+        """Build a grid from a specification (the TOML layout as a dict).
+
+        Parameters
+        ----------
+        spec : dict
+            Axis name to ``{"values": [...]}`` or ``{"start", "stop", "num"[, "scale"]}``.
+        base : dict, optional
+            Specification for the axes ``spec`` leaves out; the default grid's if None.
+
+        Returns
+        -------
+        Grid
+
+        Raises
+        ------
+        ValueError
+            For an unknown axis, an empty, unsorted or duplicate-valued axis, or values
+            outside the model's domain.
+        """
+        unknown = set(spec) - set(AXES)
+        if unknown:
+            msg = f"unknown grid axes {sorted(unknown)}; the axes are {list(AXES)}"
+            raise ValueError(msg)
+        merged = dict(DEFAULT_SPEC if base is None else base)
+        merged.update(spec)
+        return cls(tuple(_axis_from_spec(name, merged[name]) for name in AXES))
+
+    @classmethod
+    def from_toml(cls, path: str | Path) -> Grid:
+        """Read a grid specification from a TOML file (see the module docstring)."""
+        path = Path(path)
+        try:
+            with path.open("rb") as fh:
+                spec = tomllib.load(fh)
+        except FileNotFoundError:
+            msg = f"grid file {str(path)!r} does not exist"
+            raise ValueError(msg) from None
+        except tomllib.TOMLDecodeError as exc:
+            msg = f"grid file {str(path)!r} is not valid TOML: {exc}"
+            raise ValueError(msg) from None
+        return cls.from_spec(spec)
+
+    @classmethod
+    def from_json(cls, text: str) -> Grid:
+        """Rebuild a grid from :meth:`to_json` (as stored in a table file)."""
+        return cls.from_spec(json.loads(text))
+
+    def axis(self, name: str) -> Axis:
+        """The axis called ``name``."""
+        return self.axes[AXES.index(name)]
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """Number of values on each axis."""
+        return tuple(len(a.values) for a in self.axes)
+
+    @property
+    def size(self) -> int:
+        """Number of cells."""
+        return int(np.prod(self.shape))
+
+    def coords(self) -> dict[str, np.ndarray]:
+        """Axis name to values."""
+        return {a.name: a.array for a in self.axes}
+
+    def to_json(self) -> str:
+        """Canonical JSON of the explicit axis values and scales."""
+        return json.dumps(
+            {a.name: {"values": list(a.values), "scale": a.scale} for a in self.axes},
+            sort_keys=True,
+            separators=(",", ":"),
+        )
+
+    @property
+    def digest(self) -> str:
+        """SHA-256 of :meth:`to_json`: two grids are equal when their digests are."""
+        return hashlib.sha256(self.to_json().encode()).hexdigest()
+
+    def cell_points(self, start: int, stop: int) -> dict[str, np.ndarray]:
+        """Parameter values of the cells ``start:stop`` in C (row-major) order.
+
+        Parameters
+        ----------
+        start, stop : int
+            Range of flat cell indices.
+
+        Returns
+        -------
+        dict
+            Axis name to 1-D array of length ``stop - start``.
+        """
+        idx = np.unravel_index(np.arange(start, stop), self.shape)
+        return {a.name: a.array[i] for a, i in zip(self.axes, idx, strict=True)}
+
+
+#: The default grid of the shipped table.
+DEFAULT_GRID: Grid = Grid.from_spec(DEFAULT_SPEC)
+#: The quick grid (``--quick``).
+QUICK_GRID: Grid = Grid.from_spec(QUICK_SPEC)

@@ -1,0 +1,350 @@
+"""The equations of Browning's vented cylindrical air bag (SPEC sections 4 to 8).
+
+This module is the only place where the model's equations are written. Every function
+is compiled with numba so that the integrator in :mod:`airbag_tables.solver` calls them
+without Python overhead; each one can also be called from Python with floats.
+
+Non-dimensional variables (the study's notation):
+
+* ``P`` bag pressure / ambient pressure [-]
+* ``y`` bag height / initial bag height [-]
+* ``v = dy/dT`` with ``T = u0 t / h0`` [-]
+* ``Q`` orifice parameter, ``R`` bag-height parameter, ``S`` bag-loading parameter [-]
+
+Orifice flow
+------------
+Out of the bag (``P >= 1``) the study's law holds exactly: subsonic for
+``P < 1.894`` with ``C_D = 0.9 - 0.3/P``, choked above with ``C_D`` held at its
+1.894 value. Into the bag (``P < 1``, which happens on rebounds) the same isentropic
+orifice law is applied with the roles of bag and atmosphere exchanged: ambient air at
+rest is the reservoir, the jet expands isentropically to the bag pressure, the
+discharge coefficient is the study's law evaluated at the pressure ratio
+upstream/downstream ``1/P`` (``C_D = 0.9 - 0.3 P``), and the inflow chokes when
+``P < 1/1.894``. Bag air keeps the adiabatic relation ``rho = rho_a P^(1/gamma)``
+throughout (the mixing loss of the incoming jet is neglected, as heat transfer is).
+The resulting ``alpha(P)`` is continuous and odd-like about ``P = 1``: negative
+values mean inflow.
+
+Extensible fabric
+-----------------
+The base area is ``B = g(P) B0``. A fabric law is a pair of compiled functions
+``g(P, k)`` and ``dg(P, k) = dg/dP``; ``k`` is the law's parameter. The linear law
+``g = 1 + k (P - 1)`` is the tabulated one; ``k = 0`` is the inextensible bag of the
+basic theory, for which (1g) and (2g) reduce exactly to (1) and (2).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from numba import njit
+
+from .constants import AMBIENT_PRESSURE_PSI, CRITICAL_PRESSURE_RATIO, GAMMA
+
+_INV_GAMMA = 1.0 / GAMMA
+_FLOW_COEF = 2.0 * GAMMA / (GAMMA - 1.0)
+_CHOKE_EXPONENT = (GAMMA + 1.0) / (2.0 * GAMMA)
+_PC = CRITICAL_PRESSURE_RATIO
+
+
+@njit(cache=True)
+def discharge_coefficient(pressure_ratio: float) -> float:
+    """Orifice discharge coefficient of the study.
+
+    .. math:: C_D = 0.9 - 0.3 / r
+
+    Parameters
+    ----------
+    pressure_ratio : float
+        Upstream over downstream pressure, ``r >= 1`` [-].
+
+    Returns
+    -------
+    float
+        Discharge coefficient [-].
+    """
+    return 0.9 - 0.3 / pressure_ratio
+
+
+@njit(cache=True)
+def _subsonic_outflow(P: float, b: float) -> float:
+    # b = P^(1/gamma), so P^(1 - 1/gamma) = P / b
+    return discharge_coefficient(P) * math.sqrt(max(0.0, _FLOW_COEF * (P / b - 1.0)))
+
+
+@njit(cache=True)
+def _subsonic_inflow(P: float, b: float) -> float:
+    return discharge_coefficient(1.0 / P) * b * math.sqrt(max(0.0, _FLOW_COEF * (1.0 - P / b)))
+
+
+_ALPHA_CRIT = float(_subsonic_outflow(_PC, _PC**_INV_GAMMA))
+_ALPHA_IN_CHOKED = float(_subsonic_inflow(1.0 / _PC, (1.0 / _PC) ** _INV_GAMMA))
+
+
+@njit(cache=True)
+def _alpha(P: float, b: float) -> float:
+    if P >= _PC:
+        return _ALPHA_CRIT * (P / _PC) ** _CHOKE_EXPONENT
+    if P >= 1.0:
+        return _subsonic_outflow(P, b)
+    if P > 1.0 / _PC:
+        return -_subsonic_inflow(P, b)
+    return -_ALPHA_IN_CHOKED
+
+
+@njit(cache=True)
+def alpha(P: float) -> float:
+    """Orifice mass-flow function ``alpha(P)``; positive out of the bag.
+
+    .. math::
+        \\alpha = C_D(P) \\sqrt{\\tfrac{2\\gamma}{\\gamma-1}(P^{1-1/\\gamma}-1)},
+        \\quad 1 \\le P \\le 1.894
+
+        \\alpha = \\alpha(1.894)\\,(P/1.894)^{(\\gamma+1)/(2\\gamma)}, \\quad P > 1.894
+
+    Parameters
+    ----------
+    P : float
+        Bag pressure / ambient pressure [-].
+
+    Returns
+    -------
+    float
+        Non-dimensional mass flow out of the bag per unit ``Q`` [-]; negative for
+        inflow (``P < 1``), see the module notes for the inflow model.
+    """
+    return _alpha(P, P**_INV_GAMMA)
+
+
+@njit(cache=True)
+def beta(P: float) -> float:
+    """``beta(P) = P^(1/gamma)``, the bag air density over ambient [-]."""
+    return P**_INV_GAMMA
+
+
+@njit(cache=True)
+def eps(P: float) -> float:
+    """``eps(P) = P^(1/gamma - 1) / gamma``, ``d beta / dP`` [-]."""
+    return P ** (_INV_GAMMA - 1.0) * _INV_GAMMA
+
+
+@njit(cache=True)
+def linear_area(P: float, k: float) -> float:
+    """Linear (Hookean, first-order) fabric law ``g(P) = 1 + k (P - 1)`` [-]."""
+    return 1.0 + k * (P - 1.0)
+
+
+@njit(cache=True)
+def linear_area_slope(P: float, k: float) -> float:
+    """Slope of the linear fabric law, ``g'(P) = k`` [-]."""
+    return k
+
+
+#: The fabric law the compiled model functions use: the tabulated linear law. The
+#: solver compiles a separate copy of the model and integrator with these two names
+#: bound to a user's law (``airbag_tables.solver._kernels``).
+fabric_area = linear_area
+fabric_area_slope = linear_area_slope
+
+
+@njit(cache=True)
+def derivatives(P, y, v, Q, R, S, k, airborne):
+    """Right-hand side of equations (1g) and (2g).
+
+    .. math::
+        \\frac{dP}{dT} = -\\frac{\\alpha Q + g \\beta\\, dy/dT}{(g\\epsilon + \\beta g') y},
+        \\qquad \\frac{d^2y}{dT^2} = R\\,(-1 + g (P-1) S)
+
+    Parameters
+    ----------
+    P, y, v : float
+        Pressure ratio, height ratio and ``dy/dT`` [-].
+    Q, R, S : float
+        Orifice (0 while the patch holds), height and loading parameters [-].
+    k : float
+        Parameter of the fabric law (:data:`fabric_area`) [-].
+    airborne : bool
+        The load has risen above the full bag height (``y > 1``): the bag hangs at
+        full height under it, off the ground, so it exerts no force; its volume is
+        fixed and only the orifice flow changes its pressure.
+
+    Returns
+    -------
+    tuple of float
+        ``(dP/dT, dy/dT, d2y/dT2)`` [-].
+    """
+    b = P**_INV_GAMMA
+    gp = fabric_area(P, k)
+    capacity = gp * b * _INV_GAMMA / P + b * fabric_area_slope(P, k)
+    flow = _alpha(P, b) * Q if Q > 0.0 else 0.0
+    if airborne:
+        return -flow / capacity, v, -R
+    return -(flow + gp * b * v) / (capacity * y), v, R * (gp * (P - 1.0) * S - 1.0)
+
+
+@njit(cache=True)
+def retardation(P, S, k):
+    """Retardation of the load in g while the bag stands on the ground.
+
+    .. math:: n = g(P)\\,(P - 1)\\,S - 1
+
+    Parameters
+    ----------
+    P : float
+        Pressure ratio [-].
+    S : float
+        Bag-loading parameter [-].
+    k : float
+        Fabric-law parameter [-].
+
+    Returns
+    -------
+    float
+        Retardation [g]; ``N`` is its maximum over the stroke.
+    """
+    return fabric_area(P, k) * (P - 1.0) * S - 1.0
+
+
+@njit(cache=True)
+def residual_energy(P1, R, S, k, y1):
+    """Energy of the air left in the bag at impact, over the descent kinetic energy.
+
+    .. math::
+        E_{res} = R S \\mu, \\quad
+        \\mu = 2 y_1 g(P_1) \\left(1 + \\tfrac{P_1}{\\gamma-1}
+        - \\tfrac{\\gamma}{\\gamma-1} P_1^{1/\\gamma}\\right)
+
+    For ``gamma = 1.4`` and ``g = 1`` this is the study's
+    ``mu = 2 y1 (1 + 2.5 P1 - 3.5 P1^(5/7))``: the work the gas does on the load
+    expanding adiabatically from ``P1`` to ambient.
+
+    Parameters
+    ----------
+    P1 : float
+        Bag pressure ratio at impact [-].
+    R, S : float
+        Height and loading parameters [-].
+    k : float
+        Fabric-law parameter [-].
+    y1 : float
+        Height ratio at impact, 0.15 [-].
+
+    Returns
+    -------
+    float
+        Residual energy fraction [-].
+
+    Notes
+    -----
+    For extensible fabric the gas volume at impact is ``g(P1) B0 y1 h0`` and the
+    expansion is taken at that (stretched) base area; the elastic energy of the fabric
+    and the change of area during the expansion are neglected (first order in ``k``).
+    """
+    c = 1.0 / (GAMMA - 1.0)
+    return R * S * 2.0 * y1 * fabric_area(P1, k) * (1.0 + c * P1 - GAMMA * c * P1**_INV_GAMMA)
+
+
+def burst_pressure_ratio(burst_psi: float) -> float:
+    """Bag pressure ratio at which a patch of gauge strength ``burst_psi`` bursts.
+
+    Parameters
+    ----------
+    burst_psi : float
+        Gauge burst pressure of the orifice patch [psi]; 0 is the very weak patch of
+        the basic theory.
+
+    Returns
+    -------
+    float
+        ``1 + burst_psi / 14.7`` [-].
+    """
+    return 1.0 + burst_psi / AMBIENT_PRESSURE_PSI
+
+
+@dataclass(frozen=True)
+class FabricLaw:
+    """A fabric area law ``B = g(P) B0`` for extensible bags.
+
+    Parameters
+    ----------
+    name : str
+        Label used in reports.
+    area : numba function ``(P, k) -> float``
+        ``g(P, k)`` [-]; must equal 1 at ``P = 1``.
+    slope : numba function ``(P, k) -> float``
+        ``dg/dP`` [-].
+    """
+
+    name: str
+    area: Callable[[float, float], float]
+    slope: Callable[[float, float], float]
+
+
+#: The tabulated law: linear (Hookean) fabric, ``g = 1 + k (P - 1)``.
+LINEAR_FABRIC = FabricLaw("linear", linear_area, linear_area_slope)
+
+
+def custom_fabric(
+    area: Callable[[float], float],
+    slope: Callable[[float], float],
+    name: str = "custom",
+) -> FabricLaw:
+    """Build a fabric law from a user's ``g(P)`` and ``g'(P)``.
+
+    Parameters
+    ----------
+    area : callable
+        ``g(P)``, base area over its unstretched value [-]; plain arithmetic on a
+        float so that numba can compile it; ``g(1)`` must be 1.
+    slope : callable
+        ``dg/dP`` [-].
+    name : str, optional
+        Label used in reports.
+
+    Returns
+    -------
+    FabricLaw
+        A law accepted by :func:`airbag_tables.solve` through its ``fabric`` argument.
+
+    Raises
+    ------
+    ValueError
+        If numba cannot compile the functions or ``g(1) != 1``.
+
+    Examples
+    --------
+    >>> law = custom_fabric(lambda P: 1.0 + 0.2 * (P - 1.0), lambda P: 0.2)
+    >>> round(law.area(1.5, 0.0), 6)
+    1.1
+    """
+    try:
+        area_jit = njit(area)
+        slope_jit = njit(slope)
+
+        @njit
+        def g(P, k):
+            return area_jit(P)
+
+        @njit
+        def dg(P, k):
+            return slope_jit(P)
+
+        g1, dg1 = float(g(1.0, 0.0)), float(dg(1.0, 0.0))
+    except Exception as exc:  # numba raises several error types on a bad function
+        msg = (
+            f"fabric law {name!r} could not be compiled by numba: {exc}; "
+            "write g(P) and g'(P) as plain arithmetic on a float"
+        )
+        raise ValueError(msg) from exc
+    if not (math.isfinite(g1) and abs(g1 - 1.0) <= 1e-9):
+        msg = (
+            f"fabric law {name!r} must have g(1) = 1 (area unstretched at ambient), "
+            f"got g(1) = {g1!r}"
+        )
+        raise ValueError(msg)
+    if not math.isfinite(dg1):
+        msg = f"fabric law {name!r} has a non-finite slope g'(1) = {dg1!r}"
+        raise ValueError(msg)
+    return FabricLaw(name, g, dg)

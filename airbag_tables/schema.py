@@ -1,0 +1,49 @@
+"""Names, units and long names of every quantity the package stores or returns.
+
+The glossary of the package: one name per quantity, with its unit, used for solver
+datasets, the HDF5 tables and exports alike.
+"""
+
+from __future__ import annotations
+
+#: Version of the table layout; bump when variables, dimensions or meanings change.
+SCHEMA_VERSION: int = 1
+
+_GLOSSARY: dict[str, tuple[str, str]] = {
+    # name: (units, long_name)
+    "Q": ("1", "orifice parameter a c / (B u0 sqrt(gamma))"),
+    "R": ("1", "bag-height parameter h0 g / u0^2"),
+    "S": ("1", "bag-loading parameter B p_a / (M g)"),
+    "k": ("1", "linear fabric stretch coefficient, B = B0 (1 + k (P - 1))"),
+    "burst_psi": ("psi", "gauge burst pressure of the orifice patch"),
+    "N": ("g", "peak retardation of the load"),
+    "sigma": ("1", "ground-impact speed over descent speed"),
+    "T1": ("1", "non-dimensional compression time u0 t1 / h0"),
+    "P1": ("1", "bag pressure over ambient at ground impact"),
+    "residual_energy": ("1", "energy of the air left at impact over descent kinetic energy"),
+    "bounces": ("1", "number of rebounds before ground impact"),
+    "lifted": ("1", "the bag lifts the load again after impact (1) or not (0)"),
+    "status": ("1", "outcome of the integration"),
+    "T": ("1", "non-dimensional time u0 t / h0"),
+    "P": ("1", "bag pressure over ambient pressure"),
+    "y": ("1", "bag height over initial bag height"),
+    "dydT": ("1", "non-dimensional load velocity dy/dT (negative downwards)"),
+    "retardation": ("g", "retardation of the load"),
+}
+
+
+def variable_attrs(name: str) -> dict[str, str]:
+    """CF attributes (``units``, ``long_name``) of a named quantity.
+
+    Parameters
+    ----------
+    name : str
+        A name from the package glossary.
+
+    Returns
+    -------
+    dict
+        ``{"units": ..., "long_name": ...}``.
+    """
+    units, long_name = _GLOSSARY[name]
+    return {"units": units, "long_name": long_name}

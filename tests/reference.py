@@ -1,0 +1,158 @@
+"""An independent high-accuracy integration of Browning's model, for the tests only.
+
+Written from SPEC sections 4 to 8 without importing the package's model or solver:
+scipy's DOP853 at rtol = 1e-11, each discontinuity (patch burst, load leaving or
+landing on the top of the bag) handled as a terminal event and a restart, the peak
+retardation located as the event dP/dT = 0 on the dense output. The inflow model
+for P < 1 and the free flight above y = 1 are the ones documented in
+airbag_tables.model, re-derived here.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+GAMMA = 1.4
+PC = 1.894
+Y1 = 0.15
+P_A_PSI = 14.7
+
+
+def _cd(r):
+    return 0.9 - 0.3 / r
+
+
+def _alpha(P):
+    g = GAMMA
+    if P >= PC:
+        a_c = _cd(PC) * math.sqrt(2 * g / (g - 1) * (PC ** ((g - 1) / g) - 1))
+        return a_c * (P / PC) ** ((g + 1) / (2 * g))
+    if P >= 1:
+        return _cd(P) * math.sqrt(2 * g / (g - 1) * (P ** ((g - 1) / g) - 1))
+    Pi = max(P, 1 / PC)  # choked inflow below 1/1.894
+    return -_cd(1 / Pi) * Pi ** (1 / g) * math.sqrt(2 * g / (g - 1) * (1 - Pi ** ((g - 1) / g)))
+
+
+@dataclass
+class Reference:
+    N: float
+    sigma: float
+    T1: float
+    P1: float
+    bounces: int
+    landed: bool
+    P_max: float
+
+
+def reference_solve(
+    Q,
+    R,
+    S,
+    k=0.0,
+    burst_psi=0.0,
+    area=None,
+    slope=None,
+    t_max=150.0,
+    rtol=1e-11,
+    atol=1e-12,
+    method="DOP853",
+):
+    """Integrate one landing; ``area``/``slope`` override the linear fabric law.
+
+    ``method``, ``rtol`` and ``atol`` are scipy's; the benchmarks use this function with
+    RK45 at the package's tolerance as the per-point baseline.
+    """
+    if area is None:
+
+        def area(P):
+            return 1 + k * (P - 1)
+
+        def slope(P):
+            return k
+
+    g = GAMMA
+    P_burst = 1 + burst_psi / P_A_PSI
+
+    def rhs(t, s, q, airborne):
+        P, y, v = s
+        b = P ** (1 / g)
+        e = P ** (1 / g - 1) / g
+        G, dG = area(P), slope(P)
+        flow = _alpha(P) * q
+        if airborne:
+            return [-flow / (G * e + b * dG), v, -R]
+        return [-(flow + G * b * v) / ((G * e + b * dG) * y), v, R * (-1 + G * (P - 1) * S)]
+
+    def ret(P):
+        return area(P) * (P - 1) * S - 1
+
+    def ground(t, s, q, airborne):
+        return s[1] - Y1 if not airborne else 1.0
+
+    ground.terminal, ground.direction = True, -1
+
+    def liftoff(t, s, q, airborne):
+        return s[1] - 1.0 if not airborne else -1.0
+
+    liftoff.terminal, liftoff.direction = True, 1
+
+    def touchdown(t, s, q, airborne):
+        return s[1] - 1.0 if airborne else 1.0
+
+    touchdown.terminal, touchdown.direction = True, -1
+
+    def burst(t, s, q, airborne):
+        return s[0] - P_burst if q == 0.0 else 1.0
+
+    burst.terminal, burst.direction = True, 1
+
+    def peak(t, s, q, airborne):
+        return rhs(t, s, q, airborne)[0]
+
+    peak.direction = -1
+
+    def rest(t, s, q, airborne):
+        return s[2]
+
+    rest.direction = 1
+
+    t, s = 0.0, np.array([1.0, 1.0, -1.0])
+    sealed = P_burst > 1
+    airborne = False
+    N, bounces, P_max = -1.0, 0, 1.0
+    while t < t_max:
+        q = 0.0 if sealed else Q
+        sol = solve_ivp(
+            rhs,
+            (t, t_max),
+            s,
+            method=method,
+            rtol=rtol,
+            atol=atol,
+            args=(q, airborne),
+            events=[ground, liftoff, burst, peak, rest, touchdown],
+        )
+        if not airborne:
+            for sp in sol.y_events[3]:
+                N = max(N, ret(sp[0]))
+                P_max = max(P_max, sp[0])
+            bounces += len(sol.t_events[4])
+        if sol.status != 1:
+            break
+        t, s = sol.t[-1], sol.y[:, -1].copy()
+        if not airborne:
+            N = max(N, ret(s[0]))
+            P_max = max(P_max, s[0])
+        if len(sol.t_events[0]):
+            return Reference(N, -s[2], t, s[0], bounces, True, P_max)
+        if len(sol.t_events[1]) or len(sol.t_events[5]):
+            s[1] = 1.0
+            airborne = not airborne
+        elif len(sol.t_events[2]):
+            s[0] = P_burst
+            sealed = False
+    return Reference(N, math.nan, math.nan, math.nan, bounces, False, P_max)

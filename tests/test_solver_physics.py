@@ -1,0 +1,146 @@
+"""Analytic checks of the solver: conservation laws of a sealed bag, convergence, events."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.integrate import quad
+
+from airbag_tables import Status, solve, solve_many
+
+GAMMA = 1.4
+
+
+def _sealed_energy(h, R: float, S: float) -> np.ndarray:
+    # load kinetic + potential energy, gas internal energy P V/(gamma-1) and the work
+    # against the atmosphere p_a V, all over the descent kinetic energy / 2.
+    y, P, v = h.y.values, h.P.values, h.dydT.values
+    return 0.5 * v**2 + R * y + R * S * (P * y / (GAMMA - 1) + y)
+
+
+@pytest.mark.parametrize(("R", "S"), [(0.2, 10.0), (0.05, 30.0), (0.5, 2.0)])
+def test_sealed_bag_conserves_energy(R: float, S: float) -> None:
+    # Q = 0: a sealed bag is an adiabatic spring. The load compresses it, comes to
+    # rest and is thrown back up (SEALED_REBOUND); energy is conserved throughout.
+    sol = solve(0.0, R, S, history=True, rtol=1e-9, atol=1e-11)
+    assert sol.status is Status.SEALED_REBOUND
+    E = _sealed_energy(sol.history, R, S)
+    assert np.max(np.abs(E - E[0])) < 1e-7 * abs(E[0])
+    # adiabatic: P y^gamma = 1 (mass conservation in a sealed rigid-area bag)
+    h = sol.history
+    np.testing.assert_allclose(h.P.values * h.y.values**GAMMA, 1.0, rtol=1e-7)
+
+
+def test_sealed_heavy_load_lands_on_the_spring() -> None:
+    # A heavy load on a sealed bag hits the ground; the energy equation gives the
+    # impact speed exactly: 1/2 s^2 = 1/2 + R (1 - y1) - R S int_y1^1 (P - 1) dy, P = y^-gamma.
+    R, S = 0.3, 0.8
+    sol = solve(0.0, R, S)
+    assert sol.status is Status.LANDED
+    work, _ = quad(lambda y: y**-GAMMA - 1.0, 0.15, 1.0)
+    sigma = np.sqrt(2 * (0.5 + R * 0.85 - R * S * work))
+    assert sol.sigma == pytest.approx(sigma, abs=1e-6)
+    assert sol.P1 == pytest.approx(0.15**-GAMMA, rel=1e-6)
+
+
+def test_sealed_extensible_bag_conserves_mass_and_energy() -> None:
+    # Sealed and extensible: mass conservation gives P^(1/gamma) g(P) y = 1, and the
+    # motion is conservative in y with force R (g(P)(P-1)S - 1).
+    R, S, k = 0.2, 8.0, 0.4
+    sol = solve(0.0, R, S, k=k, history=True, rtol=1e-9, atol=1e-11)
+    h = sol.history
+    P, y, v = h.P.values, h.y.values, h.dydT.values
+    g = 1 + k * (P - 1)
+    np.testing.assert_allclose(P ** (1 / GAMMA) * g * y, 1.0, rtol=1e-7)
+    # potential: U(y) = int_y^1 R (g(P)(P-1)S - 1) dy' along the mass-conservation curve
+    from scipy.optimize import brentq
+
+    def P_of(yy: float) -> float:
+        return brentq(lambda p: p ** (1 / GAMMA) * (1 + k * (p - 1)) * yy - 1.0, 1e-6, 1e3)
+
+    def U(yy: float) -> float:
+        return quad(lambda s: R * ((1 + k * (P_of(s) - 1)) * (P_of(s) - 1) * S - 1), yy, 1.0)[0]
+
+    for i in np.linspace(0, len(y) - 1, 12).astype(int):
+        assert 0.5 * v[i] ** 2 + U(y[i]) == pytest.approx(0.5, abs=1e-7)
+
+
+def test_results_converge_when_tolerance_tightens() -> None:
+    pts = (
+        np.array([1.38, 0.8, 2.5, 1.1]),
+        np.array([0.179, 0.3, 0.1, 0.25]),
+        np.array([22.2, 3.0, 10.0, 6.0]),
+        np.array([0.0, 0.25, 0.5, 0.0]),
+        np.array([0.0, 5.0, 0.0, 10.0]),
+    )
+    default = solve_many(*pts)
+    tight = solve_many(*pts, rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(default.N, tight.N, rtol=5e-5)
+    np.testing.assert_allclose(default.sigma, tight.sigma, atol=5e-5)
+    np.testing.assert_allclose(default.T1, tight.T1, atol=5e-5)
+
+
+def test_peak_is_between_steps_not_the_largest_sample() -> None:
+    sol = solve(1.38, 0.179, 22.2, history=True)
+    h = sol.history
+    # the recorded peak point sits where dP/dT = 0; N is the retardation there
+    i = int(np.argmax(h.retardation.values))
+    assert h.T.values[i] == pytest.approx(sol.T_peak, abs=1e-12)
+    assert sol.N == pytest.approx(22.2 * (h.P.values[i] - 1) - 1, rel=1e-12)
+
+
+def test_burst_is_located_exactly() -> None:
+    # Before the burst the bag is sealed: P y^gamma = 1 exactly, so the burst height
+    # is (1 + burst/14.7)^(-1/gamma); the history passes through P = P_burst exactly.
+    burst = 5.0
+    sol = solve(1.4, 0.2, 12.0, burst_psi=burst, history=True)
+    P_b = 1 + burst / 14.7
+    h = sol.history
+    j = int(np.argmin(np.abs(h.P.values - P_b)))
+    assert h.P.values[j] == pytest.approx(P_b, rel=1e-12)
+    assert h.y.values[j] == pytest.approx(P_b ** (-1 / GAMMA), rel=1e-6)
+
+
+def test_strong_patch_that_never_bursts() -> None:
+    # A light load cannot reach 10 psi gauge: the sealed bag throws it back.
+    sol = solve(1.5, 0.3, 40.0, burst_psi=10.0)
+    assert sol.status is Status.SEALED_REBOUND
+    assert not sol.success
+    assert np.isnan(sol.N)
+    assert np.isnan(sol.sigma)
+
+
+def test_small_orifice_bounces_then_lands() -> None:
+    sol = solve(0.2, 0.3, 20.0)
+    assert sol.status is Status.LANDED_AFTER_BOUNCE
+    assert sol.bounces >= 1
+    assert sol.T1 > 3
+
+
+def test_extensible_with_k_zero_is_the_basic_theory() -> None:
+    a = solve(1.38, 0.179, 22.2, k=0.0)
+    b = solve(1.38, 0.179, 22.2)
+    assert a.N == b.N
+    assert a.sigma == b.sigma
+
+
+def test_residual_energy_and_lift_from_p1() -> None:
+    sol = solve(0.9, 0.1, 3.0)
+    P1 = sol.P1
+    mu = 2 * 0.15 * (1 + 2.5 * P1 - 3.5 * P1 ** (5 / 7))
+    assert sol.residual_energy == pytest.approx(0.1 * 3.0 * mu, rel=1e-12)
+    assert sol.lifted == (P1 >= 1 + 1 / 3.0)
+
+
+def test_time_limit_gives_not_landed_status() -> None:
+    sol = solve(0.1, 0.1, 30.0, t_max=5.0)
+    assert sol.status is Status.NOT_LANDED
+    assert "time limit" in sol.message
+    assert np.isnan(sol.sigma)
+
+
+def test_step_limit_is_a_status_and_does_not_stop_the_batch() -> None:
+    out = solve_many([1.38, 0.05], 0.179, 22.2, max_steps=150)
+    assert out.status[0] == Status.LANDED
+    assert out.status[1] in (Status.STEP_LIMIT, Status.LANDED_AFTER_BOUNCE, Status.NOT_LANDED)
+    assert not np.isnan(out.N[0])
