@@ -49,11 +49,11 @@ _DEFAULT_SCALE = {"Q": "log", "R": "log", "S": "log", "k": "linear", "burst_psi"
 #: number of points per axis was chosen from the measured interpolation error against
 #: direct solves (README, "Table resolution").
 DEFAULT_SPEC: dict[str, dict[str, Any]] = {
-    "Q": {"start": 0.05, "stop": 4.0, "num": 41, "scale": "log"},
-    "R": {"start": 0.03, "stop": 0.6, "num": 31, "scale": "log"},
-    "S": {"start": 1.5, "stop": 40.0, "num": 21, "scale": "log"},
+    "Q": {"start": 0.05, "stop": 4.0, "num": 37, "scale": "log"},
+    "R": {"start": 0.03, "stop": 0.6, "num": 29, "scale": "log"},
+    "S": {"start": 1.5, "stop": 40.0, "num": 25, "scale": "log"},
     "k": {"start": 0.0, "stop": 0.5, "num": 5, "scale": "linear"},
-    "burst_psi": {"start": 0.0, "stop": 10.0, "num": 5, "scale": "linear"},
+    "burst_psi": {"start": 0.0, "stop": 10.0, "num": 7, "scale": "linear"},
 }
 
 #: A small grid over the same ranges, for quick runs and tests.

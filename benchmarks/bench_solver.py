@@ -1,7 +1,8 @@
 """Solver speed: ``solve_many`` against scipy ``solve_ivp`` per point, in one run.
 
 Samples random cells of the default table grid, times the compiled solver over all of
-them (warm, on one core; in one ``solve_many`` call and per point through ``solve``) and the scipy baseline (the same equations and events, RK45
+them (warm, on one core; in one ``solve_many`` call and per point through ``solve``)
+and the scipy baseline (the same equations and events, RK45
 at the package's tolerance, tests/reference.py) over a random subset of the same
 cells, and prints microseconds per point and their ratio on that common subset.
 

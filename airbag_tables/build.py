@@ -1,0 +1,441 @@
+"""The offline build of the chart database: solve every grid cell, write one HDF5 file.
+
+The grid's cells are cut into blocks of consecutive cells (C order) and solved with
+joblib, on local processes (``loky``) or on a Dask cluster (``dask``). Each finished
+block is saved at once, atomically, in a checkpoint folder beside the output, so a
+killed build resumes where it stopped and gives the same file. The table is written to
+a temporary file in the output's folder and moved over the output only when complete:
+an interrupted or failed build never leaves a half-written table and never damages the
+one that was there.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import datetime as dt
+import hashlib
+import json
+import os
+import shutil
+import subprocess
+import tempfile
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ._version import __version__
+from .constants import REFERENCE
+from .grid import AXES, DEFAULT_GRID, Grid
+from .schema import SCHEMA_VERSION, variable_attrs
+from .solver import ATOL, MAX_STEPS, RTOL, T_MAX, Status, solve_many
+
+#: Cells per joblib task: about a second of work, so scheduling overhead stays small.
+BLOCK_CELLS: int = 4096
+#: Default path of the shipped table.
+DEFAULT_TABLE_PATH: Path = Path(__file__).resolve().parent.parent / "data" / "airbag_tables.h5"
+
+FLOAT_VARS: tuple[str, ...] = ("N", "sigma", "T1", "P1", "residual_energy")
+INT_VARS: tuple[str, ...] = ("status", "bounces", "lifted")
+_INT_DTYPES = {"status": np.int8, "bounces": np.int16, "lifted": np.int8}
+
+
+class BuildError(Exception):
+    """A build that cannot start or finish; its message says why and what to do."""
+
+
+@dataclass
+class BuildSummary:
+    """What a build did."""
+
+    path: Path
+    cells: int
+    solved: int
+    wall_time: float
+    status_counts: dict[str, int]
+    file_size: int
+    resumed_blocks: int = 0
+    up_to_date: bool = False
+    peak_memory_mb: float = field(default=0.0)
+
+    def report(self) -> str:
+        """Aligned human-readable summary."""
+        if self.up_to_date:
+            return f"{self.path}: up to date ({self.cells} cells); use --force to rebuild"
+        rate = self.solved / self.wall_time if self.wall_time > 0 else float("nan")
+        lines = [
+            f"table      {self.path}",
+            f"cells      {self.cells} ({self.solved} solved now, "
+            f"{self.resumed_blocks} blocks resumed)",
+            f"wall time  {self.wall_time:.1f} s ({rate:.0f} cells/s)",
+            f"file size  {self.file_size / 1e6:.1f} MB",
+            f"memory     {self.peak_memory_mb:.0f} MB peak (this process)",
+            "status     " + ", ".join(f"{k} {v}" for k, v in self.status_counts.items()),
+        ]
+        return "\n".join(lines)
+
+
+def solver_options() -> dict[str, Any]:
+    """The solver settings a table is built with (recorded in the file)."""
+    return {
+        "method": "Dormand-Prince 5(4), event location on the continuous extension",
+        "rtol": RTOL,
+        "atol": ATOL,
+        "t_max": T_MAX,
+        "max_steps": MAX_STEPS,
+    }
+
+
+def _build_key(grid: Grid) -> str:
+    text = json.dumps(
+        {
+            "grid": grid.digest,
+            "version": __version__,
+            "schema": SCHEMA_VERSION,
+            "solver": solver_options(),
+            "block": BLOCK_CELLS,
+        },
+        sort_keys=True,
+    )
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def solve_block(grid: Grid, block: int) -> tuple[int, dict[str, np.ndarray]]:
+    """Solve the cells of one block.
+
+    Parameters
+    ----------
+    grid : Grid
+        The table grid.
+    block : int
+        Block number; cells ``block*BLOCK_CELLS`` up to the next block, in C order.
+
+    Returns
+    -------
+    tuple
+        ``(block, arrays)`` with one array per stored variable.
+    """
+    start = block * BLOCK_CELLS
+    stop = min(start + BLOCK_CELLS, grid.size)
+    pts = grid.cell_points(start, stop)
+    out = solve_many(*(pts[name] for name in AXES))
+    arrays = {name: getattr(out, name).astype(np.float32) for name in FLOAT_VARS}
+    for name in INT_VARS:
+        arrays[name] = getattr(out, name).astype(_INT_DTYPES[name])
+    return block, arrays
+
+
+def _save_block(folder: Path, block: int, arrays: dict[str, np.ndarray]) -> None:
+    final = folder / f"block_{block:06d}.npz"
+    fd, tmp = tempfile.mkstemp(dir=folder, suffix=".tmp")
+    with os.fdopen(fd, "wb") as fh:
+        np.savez(fh, **arrays)
+    os.replace(tmp, final)
+
+
+def _load_blocks(folder: Path, n_blocks: int) -> dict[int, dict[str, np.ndarray]]:
+    done = {}
+    for path in folder.glob("block_*.npz"):
+        block = int(path.stem.split("_")[1])
+        if block < n_blocks:
+            try:
+                with np.load(path) as z:
+                    done[block] = {k: z[k] for k in z.files}
+            except (OSError, ValueError, EOFError):
+                path.unlink(missing_ok=True)  # a damaged checkpoint is solved again
+    return done
+
+
+def git_commit() -> str:
+    """The source tree's git commit (with ``-dirty`` for local changes), or ``unknown``."""
+    root = Path(__file__).resolve().parent.parent
+    try:
+        sha = subprocess.run(
+            ["git", "rev-parse", "HEAD"],
+            cwd=root,
+            capture_output=True,
+            text=True,
+            check=True,
+            timeout=10,
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "status", "--porcelain", "--untracked-files=no"],
+            cwd=root,
+            capture_output=True,
+            text=True,
+            check=True,
+            timeout=10,
+        ).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+    return sha + ("-dirty" if dirty else "")
+
+
+def to_dataset(grid: Grid, arrays: dict[str, np.ndarray]) -> Any:
+    """The table as an ``xarray.Dataset`` with CF metadata.
+
+    Parameters
+    ----------
+    grid : Grid
+        The table grid.
+    arrays : dict
+        Flat arrays (C order over the grid) of every stored variable.
+
+    Returns
+    -------
+    xarray.Dataset
+    """
+    import xarray as xr
+
+    coords = {
+        a.name: (a.name, a.array, {**variable_attrs(a.name), "interpolation_scale": a.scale})
+        for a in grid.axes
+    }
+    data = {}
+    for name in FLOAT_VARS + INT_VARS:
+        attrs = variable_attrs(name)
+        if name == "status":
+            attrs["flag_values"] = np.array([s.value for s in Status], dtype=np.int8)
+            attrs["flag_meanings"] = " ".join(s.name.lower() for s in Status)
+        data[name] = (AXES, arrays[name].reshape(grid.shape), attrs)
+    ds = xr.Dataset(data, coords=coords)
+    ds.attrs.update(
+        {
+            "title": "airbag_tables: Browning's vented air bag shock absorber, tabulated",
+            "Conventions": "CF-1.10",
+            "references": REFERENCE,
+            "schema_version": SCHEMA_VERSION,
+            "package_version": __version__,
+            "git_commit": git_commit(),
+            "solver": json.dumps(solver_options(), sort_keys=True),
+            "grid_spec": grid.to_json(),
+            "grid_digest": grid.digest,
+            "created": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
+            "status_meanings": json.dumps({s.name.lower(): s.message for s in Status}),
+        }
+    )
+    return ds
+
+
+def _encoding(grid: Grid) -> dict[str, dict[str, Any]]:
+    q, r, s, _, _ = grid.shape
+    chunks = (q, r, s, 1, 1)
+    return {
+        name: {"compression": "gzip", "compression_opts": 4, "shuffle": True, "chunksizes": chunks}
+        for name in FLOAT_VARS + INT_VARS
+    }
+
+
+def write_table(ds: Any, path: Path) -> None:
+    """Write a table atomically: a temporary file in the same folder, then a rename."""
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".partial")
+    os.close(fd)
+    try:
+        grid = Grid.from_json(ds.attrs["grid_spec"])
+        ds.to_netcdf(tmp, engine="h5netcdf", encoding=_encoding(grid), invalid_netcdf=False)
+        with open(tmp, "rb") as fh:
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+
+
+def read_table_attrs(path: Path) -> dict[str, Any] | None:
+    """Global attributes of an existing table, or None when it is not a readable table."""
+    import h5py
+
+    try:
+        with h5py.File(path, "r") as f:
+            return {k: (v.decode() if isinstance(v, bytes) else v) for k, v in f.attrs.items()}
+    except (OSError, ValueError):
+        return None
+
+
+def _check_output(path: Path) -> None:
+    parent = path.parent
+    if path.is_dir():
+        msg = f"--out {str(path)!r} is a directory; give a file path inside it"
+        raise BuildError(msg)
+    if not parent.exists():
+        try:
+            parent.mkdir(parents=True)
+        except OSError as exc:
+            msg = f"cannot create the output folder {str(parent)!r}: {exc.strerror}"
+            raise BuildError(msg) from None
+    if not os.access(parent, os.W_OK | os.X_OK):
+        msg = f"the output folder {str(parent)!r} is not writable"
+        raise BuildError(msg)
+
+
+def _peak_memory_mb() -> float:
+    import resource
+
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+def build(
+    grid: Grid = DEFAULT_GRID,
+    out: str | Path = DEFAULT_TABLE_PATH,
+    *,
+    jobs: int = 2,
+    backend: str = "loky",
+    scheduler: str | None = None,
+    resume: bool = False,
+    force: bool = False,
+    progress: bool = True,
+) -> BuildSummary:
+    """Solve every cell of ``grid`` and write the table to ``out``.
+
+    Parameters
+    ----------
+    grid : Grid, optional
+        The grid; the default table's if omitted.
+    out : path, optional
+        Output HDF5 file; ``data/airbag_tables.h5`` if omitted.
+    jobs : int, optional
+        Parallel workers (joblib ``n_jobs``).
+    backend : {"loky", "dask", "threading", "sequential"}, optional
+        joblib backend; ``dask`` runs on the Dask cluster at ``scheduler``, or on a
+        local cluster of ``jobs`` workers when no scheduler is given.
+    scheduler : str, optional
+        Address of a Dask scheduler (``tcp://host:8786``), for ``backend="dask"``.
+    resume : bool, optional
+        Continue an interrupted build, and replace an existing table of another grid.
+    force : bool, optional
+        Discard any checkpoint and rebuild, replacing an existing table.
+    progress : bool, optional
+        Show a progress bar with an estimate of the time left.
+
+    Returns
+    -------
+    BuildSummary
+
+    Raises
+    ------
+    BuildError
+        Unwritable output, an existing table of another grid without ``resume`` or
+        ``force``, bad options; raised before any work.
+    """
+    from joblib import Parallel, delayed, parallel_config
+    from tqdm.auto import tqdm
+
+    out = Path(out)
+    if backend not in ("loky", "dask", "threading", "sequential"):
+        msg = (
+            f"invalid backend {backend!r}; choose one of 'loky', 'dask', 'threading', 'sequential'"
+        )
+        raise BuildError(msg)
+    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
+        msg = f"--jobs must be an integer >= 1, got {jobs!r}"
+        raise BuildError(msg)
+    if scheduler is not None and backend != "dask":
+        msg = "--scheduler is only used with --backend dask"
+        raise BuildError(msg)
+    if resume and force:
+        msg = "--resume and --force contradict each other; give one"
+        raise BuildError(msg)
+    _check_output(out)
+    t0 = time.perf_counter()
+    if out.exists() and not force:
+        attrs = read_table_attrs(out)
+        same = (
+            attrs is not None
+            and attrs.get("grid_digest") == grid.digest
+            and int(attrs.get("schema_version", -1)) == SCHEMA_VERSION
+            and attrs.get("package_version") == __version__
+            and attrs.get("solver") == json.dumps(solver_options(), sort_keys=True)
+        )
+        if same and not resume:
+            return BuildSummary(out, grid.size, 0, 0.0, {}, out.stat().st_size, up_to_date=True)
+        if not same and not resume:
+            what = (
+                "not a readable table"
+                if attrs is None
+                else (
+                    "a table of another grid or version "
+                    f"(grid {attrs.get('grid_digest', '?')[:12]}, "
+                    f"version {attrs.get('package_version', '?')})"
+                )
+            )
+            msg = (
+                f"{str(out)!r} exists and is {what}; nothing was overwritten. "
+                "Use --force to replace it, --resume to continue a build into it, "
+                "or --out for another path"
+            )
+            raise BuildError(msg)
+
+    n_blocks = -(-grid.size // BLOCK_CELLS)
+    folder = out.parent / f".build-{out.name}-{_build_key(grid)}"
+    if force and folder.exists():
+        shutil.rmtree(folder)
+    folder.mkdir(exist_ok=True)
+    done = _load_blocks(folder, n_blocks)
+    todo = [b for b in range(n_blocks) if b not in done]
+    resumed = len(done)
+    solved_now = 0
+
+    cluster = client = None
+    if backend == "dask" and todo:
+        from distributed import Client, LocalCluster
+
+        if scheduler is None:
+            cluster = LocalCluster(
+                n_workers=jobs, threads_per_worker=1, processes=True, dashboard_address=None
+            )
+            client = Client(cluster)
+        else:
+            client = Client(scheduler)
+    try:
+        bar = tqdm(
+            total=grid.size,
+            initial=sum(len(a["status"]) for a in done.values()),
+            unit="cell",
+            unit_scale=True,
+            desc="solving",
+            disable=not progress,
+            smoothing=0.05,
+        )
+        with bar:
+            if todo:
+                config = {"backend": backend, "n_jobs": jobs}
+                if backend == "dask":
+                    config = {"backend": "dask"}
+                with parallel_config(**config):
+                    runner = Parallel(
+                        return_as="generator_unordered",
+                        batch_size=1,
+                        pre_dispatch="2*n_jobs" if backend != "dask" else "all",
+                    )
+                    for block, arrays in runner(delayed(solve_block)(grid, b) for b in todo):
+                        _save_block(folder, block, arrays)
+                        done[block] = arrays
+                        bar.update(len(arrays["status"]))
+                        solved_now += len(arrays["status"])
+    finally:
+        if client is not None:
+            client.close()
+        if cluster is not None:
+            cluster.close()
+
+    arrays = {
+        name: np.concatenate([done[b][name] for b in range(n_blocks)])
+        for name in FLOAT_VARS + INT_VARS
+    }
+    ds = to_dataset(grid, arrays)
+    write_table(ds, out)
+    shutil.rmtree(folder, ignore_errors=True)
+    counts = {s.name: int(np.count_nonzero(arrays["status"] == s)) for s in Status}
+    return BuildSummary(
+        out,
+        grid.size,
+        solved_now,
+        time.perf_counter() - t0,
+        counts,
+        out.stat().st_size,
+        resumed_blocks=resumed,
+        peak_memory_mb=_peak_memory_mb(),
+    )

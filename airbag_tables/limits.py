@@ -1,0 +1,52 @@
+"""The study's design limits (SPEC 9 and 10), in one place."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class UsefulRegion:
+    """The useful-bag region of the study's charts (a rough diamond on each chart).
+
+    Attributes
+    ----------
+    N_min, N_max : float
+        Peak retardation limits [g].
+    sigma_max : float
+        Largest ground-impact speed ratio [-].
+    T1_max : float
+        Longest compression time ratio [-].
+    """
+
+    N_min: float = 5.0
+    N_max: float = 14.0
+    sigma_max: float = 0.5
+    T1_max: float = 3.0
+
+    def contains(self, N, sigma, T1) -> np.ndarray:
+        """True where (N, sigma, T1) lie in the region (NaN is outside)."""
+        N, sigma, T1 = np.asarray(N), np.asarray(sigma), np.asarray(T1)
+        with np.errstate(invalid="ignore"):
+            return (
+                (self.N_min <= N)
+                & (self.N_max >= N)
+                & (sigma <= self.sigma_max)
+                & (self.T1_max >= T1)
+            )
+
+
+#: The study's useful-bag limits: 5 <= N <= 14, sigma <= 0.5, T1 <= 3.
+USEFUL = UsefulRegion()
+
+#: Largest practical loading of a bag [lb/ft^2]: above it bags bounce violently and the
+#: fabric is too stiff to pack.
+MAX_LOADING_LB_FT2: float = 350.0
+#: Below this loading [lb/ft^2] the air behaves as incompressible: inefficient bags.
+MIN_EFFICIENT_LOADING_LB_FT2: float = 100.0
+#: Largest residual gas energy fraction of a good design [-].
+MAX_RESIDUAL_ENERGY: float = 0.3
+#: Buckling: bag height at most this many diameters [-].
+MAX_HEIGHT_OVER_DIAMETER: float = 1.5

@@ -1,0 +1,748 @@
+"""Runtime access to the chart database: open, look up, invert.
+
+:func:`open_tables` reads a table built by ``python -m build_tables`` (the shipped
+``data/airbag_tables.h5`` by default) into memory. :meth:`Tables.lookup` interpolates
+N, sigma, T1 and residual energy at any (Q, R, S, k, burst_psi) inside the grid, across
+every axis (S included), with 4-point (cubic Lagrange) interpolation along each axis in
+the axis's own coordinate (log Q, log R, log S, linear k and burst). Only cells where
+the load landed in one stroke take part: a query whose 4x4x4x4x4 neighbourhood touches
+a cell that bounced or never landed falls back to multilinear interpolation on its
+2x2x2x2x2 corners when those all landed, and is marked invalid (NaN) otherwise.
+
+:meth:`Tables.invert` and the other inversions find the orifice and height parameters
+that meet design targets: first on the table, then polished by direct solves.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numba import njit
+
+from ._validation import broadcast_inputs, check_scalar
+from .build import DEFAULT_TABLE_PATH
+from .grid import AXES, DOMAIN, Grid
+from .limits import USEFUL
+from .schema import SCHEMA_VERSION
+from .solver import Status, solve, solve_many
+
+#: Quantities returned by a lookup, in the order of the packed value array.
+LOOKUP_VARS: tuple[str, ...] = ("N", "sigma", "T1", "residual_energy")
+
+
+class Source(enum.IntEnum):
+    """Where a looked-up value came from."""
+
+    CUBIC = 0
+    LINEAR = 1
+    SOLVED = 2
+    INVALID = 3
+
+    @property
+    def message(self) -> str:
+        """Meaning of the code."""
+        return {
+            Source.CUBIC: "interpolated (cubic) from cells that landed in one stroke",
+            Source.LINEAR: (
+                "interpolated (linear) next to cells that bounced or never landed; lower accuracy"
+            ),
+            Source.SOLVED: "solved directly",
+            Source.INVALID: (
+                "not available: the neighbourhood includes cells that bounced or never landed"
+            ),
+        }[self]
+
+
+class TableError(Exception):
+    """A table file that is missing, damaged, foreign or of another schema version."""
+
+
+@njit(cache=True)
+def _weights(u, nodes, order, w, first):
+    """Lagrange weights of ``order`` nodes around ``u``; returns (first node index)."""
+    n = nodes.shape[0]
+    if n == 1:
+        first[0] = 0
+        w[0] = 1.0
+        return 1
+    # interval containing u
+    lo, hi = 0, n - 1
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if nodes[mid] <= u:
+            lo = mid
+        else:
+            hi = mid
+    m = order if n >= order else 2
+    start = lo - (m // 2 - 1)
+    start = max(0, min(start, n - m))
+    for j in range(m):
+        wj = 1.0
+        for i in range(m):
+            if i != j:
+                wj *= (u - nodes[start + i]) / (nodes[start + j] - nodes[start + i])
+        w[j] = wj
+    first[0] = start
+    return m
+
+
+@njit(cache=True)
+def _interp(values, ok, nodes0, nodes1, nodes2, nodes3, nodes4, U, out, source):
+    """Interpolate packed ``values[..., q]`` at transformed points ``U`` (n, 5)."""
+    nq = values.shape[5]
+    w = np.zeros((5, 4))
+    first = np.zeros(5, dtype=np.int64)
+    cnt = np.zeros(5, dtype=np.int64)
+    f1 = np.zeros(1, dtype=np.int64)
+    acc = np.zeros(nq)
+    for p in range(U.shape[0]):
+        for order in (4, 2):
+            cnt[0] = _weights(U[p, 0], nodes0, order, w[0], f1)
+            first[0] = f1[0]
+            cnt[1] = _weights(U[p, 1], nodes1, order, w[1], f1)
+            first[1] = f1[0]
+            cnt[2] = _weights(U[p, 2], nodes2, order, w[2], f1)
+            first[2] = f1[0]
+            cnt[3] = _weights(U[p, 3], nodes3, order, w[3], f1)
+            first[3] = f1[0]
+            cnt[4] = _weights(U[p, 4], nodes4, order, w[4], f1)
+            first[4] = f1[0]
+            acc[:] = 0.0
+            good = True
+            for a in range(cnt[0]):
+                ia = first[0] + a
+                for b in range(cnt[1]):
+                    ib = first[1] + b
+                    wab = w[0, a] * w[1, b]
+                    for c in range(cnt[2]):
+                        ic = first[2] + c
+                        wabc = wab * w[2, c]
+                        for d in range(cnt[3]):
+                            id_ = first[3] + d
+                            wabcd = wabc * w[3, d]
+                            for e in range(cnt[4]):
+                                ie = first[4] + e
+                                if not ok[ia, ib, ic, id_, ie]:
+                                    good = False
+                                    break
+                                ww = wabcd * w[4, e]
+                                for q in range(nq):
+                                    acc[q] += ww * values[ia, ib, ic, id_, ie, q]
+                            if not good:
+                                break
+                        if not good:
+                            break
+                    if not good:
+                        break
+                if not good:
+                    break
+            if good:
+                for q in range(nq):
+                    out[p, q] = acc[q]
+                source[p] = 0 if order == 4 else 1
+                break
+        else:
+            for q in range(nq):
+                out[p, q] = np.nan
+            source[p] = 3
+
+
+@dataclass(frozen=True)
+class Lookup:
+    """Result of :meth:`Tables.lookup`; arrays of the broadcast query shape.
+
+    Attributes
+    ----------
+    N : ndarray
+        Peak retardation [g].
+    sigma : ndarray
+        Ground-impact speed ratio [-].
+    T1 : ndarray
+        Compression time ratio [-].
+    residual_energy : ndarray
+        Residual gas energy over descent kinetic energy [-].
+    source : ndarray of int8
+        :class:`Source` codes; NaN values go with ``Source.INVALID``.
+    """
+
+    N: np.ndarray
+    sigma: np.ndarray
+    T1: np.ndarray
+    residual_energy: np.ndarray
+    source: np.ndarray
+
+    @property
+    def valid(self) -> np.ndarray:
+        """True where the values are numbers (interpolated or solved)."""
+        return self.source != Source.INVALID
+
+    @property
+    def useful(self) -> np.ndarray:
+        """True where the bag lies in the study's useful region (:mod:`.limits`)."""
+        return self.valid & USEFUL.contains(self.N, self.sigma, self.T1)
+
+
+@dataclass(frozen=True)
+class Candidate:
+    """One (Q, R) that meets inversion targets, checked by a direct solve.
+
+    Attributes
+    ----------
+    Q, R : float
+        Orifice and height parameters [-].
+    N, sigma, T1, residual_energy : float
+        Directly solved results at (Q, R) [g], [-], [-], [-].
+    bounces : int
+        Rebounds before ground impact.
+    useful : bool
+        Inside the study's useful region.
+    """
+
+    Q: float
+    R: float
+    N: float
+    sigma: float
+    T1: float
+    residual_energy: float
+    bounces: int
+    useful: bool
+
+    @property
+    def bounced(self) -> bool:
+        """The load rebounded before it landed."""
+        return self.bounces > 0
+
+
+@dataclass(frozen=True)
+class Inversion:
+    """All (Q, R) found for a target, and the default choice.
+
+    Attributes
+    ----------
+    candidates : tuple of Candidate
+        Every solution found, sorted by R.
+    best : Candidate
+        The default answer: the non-bouncing candidate with T1 <= 3 of lowest T1,
+        or the first candidate when none qualifies.
+    """
+
+    candidates: tuple[Candidate, ...]
+    best: Candidate
+
+    @property
+    def Q(self) -> float:
+        """Orifice parameter of the default answer [-]."""
+        return self.best.Q
+
+    @property
+    def R(self) -> float:
+        """Height parameter of the default answer [-]."""
+        return self.best.R
+
+
+def _transform(grid: Grid, name: str, x: np.ndarray) -> np.ndarray:
+    return np.log(x) if grid.axis(name).scale == "log" else np.asarray(x, dtype=np.float64)
+
+
+class Tables:
+    """An opened chart database (see :func:`open_tables`).
+
+    Attributes
+    ----------
+    dataset : xarray.Dataset
+        The table as stored, for slicing by hand.
+    grid : Grid
+        Its grid.
+    path : Path
+        The file it was read from.
+    """
+
+    def __init__(self, dataset: Any, path: Path) -> None:
+        self.dataset = dataset
+        self.path = path
+        self.grid = Grid.from_json(dataset.attrs["grid_spec"])
+        self._values = np.ascontiguousarray(
+            np.stack([dataset[v].values.astype(np.float64) for v in LOOKUP_VARS], axis=-1)
+        )
+        self._ok = np.ascontiguousarray(dataset["status"].values == Status.LANDED)
+        self._nodes = [
+            np.ascontiguousarray(_transform(self.grid, a.name, a.array)) for a in self.grid.axes
+        ]
+
+    def __repr__(self) -> str:
+        ranges = ", ".join(f"{a.name} {a.values[0]:g}..{a.values[-1]:g}" for a in self.grid.axes)
+        return f"<Tables {self.path.name}: {self.grid.size} cells, {ranges}>"
+
+    def range(self, name: str) -> tuple[float, float]:
+        """Lowest and highest tabulated value of an axis."""
+        a = self.grid.axis(name)
+        return a.values[0], a.values[-1]
+
+    def _inside(self, arrays: dict[str, np.ndarray]) -> np.ndarray:
+        inside = np.ones(np.shape(arrays["Q"]), dtype=bool)
+        for a in self.grid.axes:
+            lo, hi = a.values[0], a.values[-1]
+            tol = 1e-9 * max(abs(lo), abs(hi), 1.0)
+            inside &= (arrays[a.name] >= lo - tol) & (arrays[a.name] <= hi + tol)
+        return inside
+
+    def _raise_outside(self, arrays: dict[str, np.ndarray]) -> None:
+        for a in self.grid.axes:
+            x = arrays[a.name]
+            lo, hi = a.values[0], a.values[-1]
+            tol = 1e-9 * max(abs(lo), abs(hi), 1.0)
+            bad = (x < lo - tol) | (x > hi + tol)
+            if np.any(bad):
+                value = float(np.asarray(x)[bad].flat[0])
+                msg = (
+                    f"`{a.name}` = {value:g} is outside the table's range {lo:g} to {hi:g}; "
+                    "pass direct=True to solve such points directly, or build a table "
+                    "that covers it (python -m build_tables --grid FILE)"
+                )
+                raise ValueError(msg)
+
+    def lookup(
+        self,
+        Q: Any,
+        R: Any,
+        S: Any,
+        k: Any = 0.0,
+        burst_psi: Any = 0.0,
+        *,
+        direct: bool = False,
+    ) -> Lookup:
+        """Interpolate N, sigma, T1 and residual energy at the given bags.
+
+        Parameters
+        ----------
+        Q, R, S : array_like
+            Orifice, height and loading parameters [-]; they broadcast.
+        k : array_like, optional
+            Linear fabric stretch [-].
+        burst_psi : array_like, optional
+            Patch burst pressure, gauge [psi].
+        direct : bool, optional
+            Solve directly the points outside the table and those whose
+            neighbourhood bounced or never landed, instead of raising or returning
+            NaN.
+
+        Returns
+        -------
+        Lookup
+
+        Raises
+        ------
+        ValueError
+            For non-finite or out-of-domain values, shapes that do not broadcast, or
+            (unless ``direct``) a point outside the table, naming the axis, the value
+            and the table's range.
+
+        Examples
+        --------
+        >>> t = open_tables()
+        >>> r = t.lookup(1.38, 0.179, 22.2)
+        >>> round(float(r.N), 1), round(float(r.sigma), 2)
+        (7.5, 0.23)
+        """
+        arrays = broadcast_inputs(
+            {"Q": Q, "R": R, "S": S, "k": k, "burst_psi": burst_psi}, domains=DOMAIN
+        )
+        shape = arrays["Q"].shape
+        inside = self._inside(arrays)
+        if not direct and not inside.all():
+            self._raise_outside(arrays)
+        flat = {n: a.ravel() for n, a in arrays.items()}
+        inside_f = inside.ravel()
+        n = inside_f.size
+        out = np.full((n, len(LOOKUP_VARS)), np.nan)
+        source = np.full(n, Source.INVALID, dtype=np.int8)
+        idx = np.flatnonzero(inside_f)
+        if idx.size:
+            U = np.empty((idx.size, 5))
+            for j, name in enumerate(AXES):
+                lo, hi = self.range(name)
+                U[:, j] = _transform(self.grid, name, np.clip(flat[name][idx], lo, hi))
+            o = np.empty((idx.size, len(LOOKUP_VARS)))
+            s = np.empty(idx.size, dtype=np.int8)
+            _interp(self._values, self._ok, *self._nodes, U, o, s)
+            out[idx] = o
+            source[idx] = s
+        if direct:
+            need = np.flatnonzero(source == Source.INVALID)
+            if need.size:
+                sol = solve_many(*(flat[name][need] for name in AXES))
+                landed = sol.success
+                for j, name in enumerate(LOOKUP_VARS):
+                    out[need, j] = np.where(landed, getattr(sol, name), np.nan)
+                source[need] = np.where(landed, Source.SOLVED, Source.INVALID)
+        return Lookup(
+            *(out[:, j].reshape(shape) for j in range(len(LOOKUP_VARS))),
+            source=source.reshape(shape),
+        )
+
+    # --- inversions -------------------------------------------------------------
+
+    def _plane(self, S: float, k: float, burst_psi: float) -> tuple[np.ndarray, ...]:
+        q = self.grid.axis("Q").array
+        r = self.grid.axis("R").array
+        QQ, RR = np.meshgrid(q, r, indexing="ij")
+        res = self.lookup(QQ, RR, S, k, burst_psi)
+        return q, r, res
+
+    def _check_scalars(self, S: float, k: float, burst_psi: float) -> tuple[float, float, float]:
+        Sv = check_scalar("S", S, low=0.0, low_open=True)
+        kv = check_scalar("k", k, low=0.0)
+        bv = check_scalar("burst_psi", burst_psi, low=0.0)
+        self._raise_outside(
+            {
+                "Q": np.array(self.range("Q")[0]),
+                "R": np.array(self.range("R")[0]),
+                "S": np.array(Sv),
+                "k": np.array(kv),
+                "burst_psi": np.array(bv),
+            }
+        )
+        return Sv, kv, bv
+
+    def invert(
+        self,
+        S: float,
+        N: float,
+        sigma: float,
+        k: float = 0.0,
+        burst_psi: float = 0.0,
+    ) -> Inversion:
+        """Find the (Q, R) that give peak retardation ``N`` and impact-speed ratio ``sigma``.
+
+        Parameters
+        ----------
+        S : float
+            Bag-loading parameter [-].
+        N : float
+            Target peak retardation [g].
+        sigma : float
+            Target ground-impact speed over descent speed [-].
+        k : float, optional
+            Linear fabric stretch [-].
+        burst_psi : float, optional
+            Patch burst pressure, gauge [psi].
+
+        Returns
+        -------
+        Inversion
+            Every solution found (sigma is not monotonic near the bounce line, so there
+            may be several), each checked by a direct solve that meets the targets to
+            0.01 g in N and 0.001 in sigma; ``best`` is the default answer.
+
+        Raises
+        ------
+        ValueError
+            For bad arguments, or targets no bag in the table meets at this S (the
+            message gives the achievable range).
+
+        Examples
+        --------
+        >>> t = open_tables()
+        >>> inv = t.invert(13.3, 6.0, 0.3)
+        >>> abs(solve(inv.Q, inv.R, 13.3).N - 6.0) < 0.01
+        True
+        """
+        S, k, burst_psi = self._check_scalars(S, k, burst_psi)
+        N_t = check_scalar("N", N, low=-1.0, low_open=True)
+        s_t = check_scalar("sigma", sigma, low=0.0, high=1.5)
+        q, r, res = self._plane(S, k, burst_psi)
+        F = res.N - N_t
+        G = res.sigma - s_t
+        starts = []
+        for i in range(len(q) - 1):
+            for j in range(len(r) - 1):
+                f = F[i : i + 2, j : j + 2]
+                g = G[i : i + 2, j : j + 2]
+                if not (np.all(np.isfinite(f)) and np.all(np.isfinite(g))):
+                    continue
+                if f.min() <= 0 <= f.max() and g.min() <= 0 <= g.max():
+                    starts.append((math.sqrt(q[i] * q[i + 1]), math.sqrt(r[j] * r[j + 1])))
+        cands: list[Candidate] = []
+        for q0, r0 in starts:
+            c = _polish(q0, r0, S, k, burst_psi, N_t, s_t, self)
+            if c is None:
+                continue
+            if any(
+                abs(math.log(c.Q / o.Q)) < 1e-3 and abs(math.log(c.R / o.R)) < 1e-3 for o in cands
+            ):
+                continue
+            cands.append(c)
+        if not cands:
+            raise ValueError(self._unreachable(S, k, burst_psi, N_t, s_t, res, G))
+        cands.sort(key=lambda c: c.R)
+        good = [c for c in cands if not c.bounced and c.T1 <= USEFUL.T1_max]
+        best = min(good, key=lambda c: c.T1) if good else cands[0]
+        return Inversion(tuple(cands), best)
+
+    def _unreachable(self, S, k, burst_psi, N_t, s_t, res, G) -> str:
+        where = f"at S = {S:g}, k = {k:g}, burst = {burst_psi:g} psi"
+        s_ok = res.sigma[np.isfinite(res.sigma)]
+        if s_ok.size == 0:
+            return f"no cell of the table landed in one stroke {where}"
+        if not (s_ok.min() <= s_t <= s_ok.max()):
+            return (
+                f"no bag in the table gives sigma = {s_t:g} {where}: the achievable "
+                f"range is {s_ok.min():.3g} to {s_ok.max():.3g}"
+            )
+        # N along the sigma = target contour (cells where sigma crosses the target)
+        Ns = []
+        for i in range(G.shape[0] - 1):
+            for j in range(G.shape[1] - 1):
+                g = G[i : i + 2, j : j + 2]
+                if np.all(np.isfinite(g)) and g.min() <= 0 <= g.max():
+                    Ns.append(np.nanmean(res.N[i : i + 2, j : j + 2]))
+        if not Ns:
+            return f"no bag in the table gives sigma = {s_t:g} {where}"
+        return (
+            f"no bag in the table gives N = {N_t:g} g with sigma = {s_t:g} {where}: "
+            f"with that sigma, N ranges from about {min(Ns):.3g} to {max(Ns):.3g} g "
+            f"(the lowest N for sigma = {s_t:g} is about {min(Ns):.3g} g)"
+        )
+
+    def orifice_for(
+        self, R: float, N: float, S: float, k: float = 0.0, burst_psi: float = 0.0
+    ) -> list[Candidate]:
+        """Orifice parameters Q that give peak retardation ``N`` with bag height ``R``.
+
+        Parameters
+        ----------
+        R : float
+            Height parameter [-].
+        N : float
+            Target peak retardation [g].
+        S, k, burst_psi : float
+            Loading [-], fabric stretch [-], patch burst pressure [psi].
+
+        Returns
+        -------
+        list of Candidate
+            Every Q found along the table's Q axis, polished by direct solves to 0.01 g
+            (empty when no orifice gives that N).
+        """
+        return self._along("Q", R, N, S, k, burst_psi)
+
+    def height_for(
+        self, Q: float, N: float, S: float, k: float = 0.0, burst_psi: float = 0.0
+    ) -> list[Candidate]:
+        """Height parameters R that give peak retardation ``N`` with orifice ``Q``.
+
+        Parameters
+        ----------
+        Q : float
+            Orifice parameter [-].
+        N : float
+            Target peak retardation [g].
+        S, k, burst_psi : float
+            Loading [-], fabric stretch [-], patch burst pressure [psi].
+
+        Returns
+        -------
+        list of Candidate
+            Every R found along the table's R axis, polished by direct solves.
+        """
+        return self._along("R", Q, N, S, k, burst_psi)
+
+    def _along(
+        self, free: str, fixed: float, N: float, S: float, k: float, burst_psi: float
+    ) -> list[Candidate]:
+        from scipy.optimize import brentq
+
+        S, k, burst_psi = self._check_scalars(S, k, burst_psi)
+        other = "R" if free == "Q" else "Q"
+        fixed = check_scalar(other, fixed, low=0.0, low_open=True)
+        N_t = check_scalar("N", N, low=-1.0, low_open=True)
+        xs = self.grid.axis(free).array
+        args = {free: xs, other: fixed}
+        sol = solve_many(args["Q"], args["R"], S, k, burst_psi)
+        F = sol.N - N_t
+        out = []
+        for i in range(len(xs) - 1):
+            if not (np.isfinite(F[i]) and np.isfinite(F[i + 1])) or F[i] * F[i + 1] > 0:
+                continue
+
+            def f(logx: float) -> float:
+                a = {free: math.exp(logx), other: fixed}
+                return solve(a["Q"], a["R"], S, k=k, burst_psi=burst_psi).N - N_t
+
+            x = math.exp(brentq(f, math.log(xs[i]), math.log(xs[i + 1]), xtol=1e-10))
+            a = {free: x, other: fixed}
+            out.append(_candidate(a["Q"], a["R"], S, k, burst_psi))
+        return out
+
+    def shortest_bag(
+        self,
+        S: float,
+        N_max: float,
+        sigma_max: float,
+        k: float = 0.0,
+        burst_psi: float = 0.0,
+        T1_max: float | None = None,
+    ) -> Candidate:
+        """The smallest R (shortest bag) with N <= N_max, sigma <= sigma_max, T1 <= T1_max.
+
+        Parameters
+        ----------
+        S : float
+            Loading parameter [-].
+        N_max : float
+            Largest allowed peak retardation [g].
+        sigma_max : float
+            Largest allowed impact-speed ratio [-].
+        k, burst_psi : float
+            Fabric stretch [-], patch burst pressure [psi].
+        T1_max : float, optional
+            Largest compression time ratio; the useful-bag limit (3) by default [-].
+
+        Returns
+        -------
+        Candidate
+            The bag, with its orifice Q, checked by a direct solve.
+
+        Raises
+        ------
+        ValueError
+            When no bag in the table meets the limits.
+        """
+        S, k, burst_psi = self._check_scalars(S, k, burst_psi)
+        N_max = check_scalar("N_max", N_max, low=0.0, low_open=True)
+        sigma_max = check_scalar("sigma_max", sigma_max, low=0.0, low_open=True)
+        T1_max = (
+            USEFUL.T1_max
+            if T1_max is None
+            else check_scalar("T1_max", T1_max, low=0.0, low_open=True)
+        )
+        # The shortest bag sits where the N and sigma limits bind together.
+        found = []
+        try:
+            inv = self.invert(S, N_max, sigma_max, k, burst_psi)
+            found = [c for c in inv.candidates if c.T1 <= T1_max and not c.bounced]
+        except ValueError:
+            pass
+        if found:
+            return min(found, key=lambda c: c.R)
+        q, r, res = self._plane(S, k, burst_psi)
+        ok = (res.N <= N_max) & (res.sigma <= sigma_max) & (res.T1 <= T1_max)
+        if not ok.any():
+            msg = (
+                f"no bag in the table at S = {S:g} meets N <= {N_max:g} g, sigma <= "
+                f"{sigma_max:g} and T1 <= {T1_max:g}"
+            )
+            raise ValueError(msg)
+        i, j = np.argwhere(ok)[np.argmin(np.argwhere(ok)[:, 1])]
+        return _candidate(q[i], r[j], S, k, burst_psi)
+
+
+def _candidate(Q: float, R: float, S: float, k: float, burst_psi: float) -> Candidate:
+    s = solve(Q, R, S, k=k, burst_psi=burst_psi)
+    useful = bool(s.success and USEFUL.contains(s.N, s.sigma, s.T1))
+    return Candidate(float(Q), float(R), s.N, s.sigma, s.T1, s.residual_energy, s.bounces, useful)
+
+
+def _polish(
+    q0: float,
+    r0: float,
+    S: float,
+    k: float,
+    burst_psi: float,
+    N_t: float,
+    s_t: float,
+    tables: Tables,
+) -> Candidate | None:
+    """Newton on (log Q, log R): first on the table, then on direct solves."""
+    x = np.array([math.log(q0), math.log(r0)])
+    lo = np.log([tables.range("Q")[0], tables.range("R")[0]])
+    hi = np.log([tables.range("Q")[1], tables.range("R")[1]])
+
+    def resid_table(z: np.ndarray) -> np.ndarray:
+        res = tables.lookup(np.exp(z[0]), np.exp(z[1]), S, k, burst_psi, direct=True)
+        return np.array([float(res.N) - N_t, float(res.sigma) - s_t])
+
+    def resid_solve(z: np.ndarray) -> np.ndarray:
+        s = solve(math.exp(z[0]), math.exp(z[1]), S, k=k, burst_psi=burst_psi)
+        if not s.success:
+            return np.array([np.nan, np.nan])
+        return np.array([s.N - N_t, s.sigma - s_t])
+
+    for resid, iters, step in ((resid_table, 8, 1e-4), (resid_solve, 12, 1e-5)):
+        for _ in range(iters):
+            f = resid(x)
+            if not np.all(np.isfinite(f)):
+                return None
+            if resid is resid_solve and abs(f[0]) < 2e-3 and abs(f[1]) < 2e-4:
+                break
+            J = np.empty((2, 2))
+            for c in range(2):
+                dx = np.zeros(2)
+                dx[c] = step
+                J[:, c] = (resid(x + dx) - f) / step
+            try:
+                dz = np.linalg.solve(J, -f)
+            except np.linalg.LinAlgError:
+                return None
+            if not np.all(np.isfinite(dz)):
+                return None
+            dz = np.clip(dz, -0.3, 0.3)
+            x = np.clip(x + dz, lo - 0.05, hi + 0.05)
+    f = resid_solve(x)
+    if not (np.all(np.isfinite(f)) and abs(f[0]) <= 0.01 and abs(f[1]) <= 0.001):
+        return None
+    return _candidate(math.exp(x[0]), math.exp(x[1]), S, k, burst_psi)
+
+
+def open_tables(path: str | Path | None = None) -> Tables:
+    """Open a chart database.
+
+    Parameters
+    ----------
+    path : str or Path, optional
+        An HDF5 table written by ``python -m build_tables``; the shipped default table
+        when omitted.
+
+    Returns
+    -------
+    Tables
+
+    Raises
+    ------
+    TableError
+        A missing, truncated or foreign file, or one of another schema version; the
+        message says how to rebuild it.
+    """
+    import xarray as xr
+
+    p = Path(path) if path is not None else DEFAULT_TABLE_PATH
+    rebuild = f"rebuild it with: python -m build_tables --out {p}"
+    if not p.exists():
+        msg = f"table file {str(p)!r} does not exist; {rebuild}"
+        raise TableError(msg)
+    try:
+        ds = xr.open_dataset(p, engine="h5netcdf").load()
+    except Exception as exc:  # h5py/h5netcdf raise OSError, ValueError, KeyError...
+        msg = f"table file {str(p)!r} cannot be read ({type(exc).__name__}: {exc}); {rebuild}"
+        raise TableError(msg) from None
+    ds.close()
+    version = ds.attrs.get("schema_version")
+    if version is None or "grid_spec" not in ds.attrs:
+        msg = f"{str(p)!r} is not an airbag_tables table; {rebuild}"
+        raise TableError(msg)
+    if int(version) != SCHEMA_VERSION:
+        msg = (
+            f"{str(p)!r} has schema version {int(version)}, this package reads "
+            f"{SCHEMA_VERSION}; {rebuild}"
+        )
+        raise TableError(msg)
+    missing = [v for v in (*LOOKUP_VARS, "status") if v not in ds]
+    if missing:
+        msg = f"{str(p)!r} lacks the variables {missing}; {rebuild}"
+        raise TableError(msg)
+    return Tables(ds, p)

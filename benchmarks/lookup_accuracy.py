@@ -1,0 +1,82 @@
+"""Lookup accuracy: table interpolation against direct solves inside the useful region.
+
+Draws random off-grid points over the whole table (log-uniform in Q, R, S; uniform in
+k and burst), keeps those whose direct solve lies in the useful region
+(5 <= N <= 14, sigma <= 0.5, T1 <= 3), and prints the distribution of the lookup error:
+relative in N, absolute in sigma and T1.
+
+Run:  python benchmarks/lookup_accuracy.py [--table PATH] [--points 2000]
+"""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+
+from airbag_tables import open_tables, solve_many
+from airbag_tables.grid import AXES
+from airbag_tables.limits import USEFUL
+
+
+def useful_sample(tables, n: int, seed: int) -> dict[str, np.ndarray]:
+    """``n`` random points whose direct solve lies in the useful region."""
+    rng = np.random.default_rng(seed)
+    pts: dict[str, list[np.ndarray]] = {a: [] for a in AXES}
+    have = 0
+    while have < n:
+        m = 20 * n
+        draw = {}
+        for a in tables.grid.axes:
+            lo, hi = a.values[0], a.values[-1]
+            if a.scale == "log":
+                draw[a.name] = np.exp(rng.uniform(np.log(lo), np.log(hi), m))
+            else:
+                draw[a.name] = rng.uniform(lo, hi, m)
+        sol = solve_many(*(draw[a] for a in AXES))
+        ok = (sol.status == 0) & USEFUL.contains(sol.N, sol.sigma, sol.T1)
+        for a in AXES:
+            pts[a].append(draw[a][ok])
+        have += int(ok.sum())
+    return {a: np.concatenate(v)[:n] for a, v in pts.items()}
+
+
+def measure(tables, n: int, seed: int = 11) -> dict[str, np.ndarray]:
+    """Errors of the lookup at ``n`` useful points: N relative, sigma and T1 absolute."""
+    pts = useful_sample(tables, n, seed)
+    sol = solve_many(*(pts[a] for a in AXES))
+    look = tables.lookup(*(pts[a] for a in AXES))
+    valid = look.valid
+    return {
+        "valid": valid,
+        "source": look.source,
+        "N": np.abs(look.N / sol.N - 1)[valid],
+        "sigma": np.abs(look.sigma - sol.sigma)[valid],
+        "T1": np.abs(look.T1 - sol.T1)[valid],
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--table", default=None)
+    parser.add_argument("--points", type=int, default=2000)
+    args = parser.parse_args()
+    tables = open_tables(args.table)
+    err = measure(tables, args.points)
+    n_valid = int(err["valid"].sum())
+    print(
+        f"{args.points} useful points; {n_valid} interpolated "
+        f"({int(np.sum(err['source'] == 0))} cubic, {int(np.sum(err['source'] == 1))} linear), "
+        f"{args.points - n_valid} flagged invalid"
+    )
+    print(f"{'':8} {'median':>9} {'p90':>9} {'p99':>9} {'max':>9}   target p99")
+    for name, target in (("N", "0.5 %"), ("sigma", "0.005"), ("T1", "0.01")):
+        e = err[name]
+        scale = 100 if name == "N" else 1
+        q = [np.median(e), np.percentile(e, 90), np.percentile(e, 99), e.max()]
+        unit = " %" if name == "N" else ""
+        print(f"{name:8} " + " ".join(f"{v * scale:9.4f}" for v in q) + f"   {target}{unit and ''}")
+
+
+if __name__ == "__main__":
+    main()
