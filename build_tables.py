@@ -64,6 +64,12 @@ def build_parser() -> argparse.ArgumentParser:
         help="discard checkpoints and rebuild, replacing an existing table",
     )
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument(
+        "--block-cells",
+        type=int,
+        default=None,
+        help="cells per parallel task and checkpoint (default: about 4096)",
+    )
     return p
 
 
@@ -86,6 +92,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             resume=args.resume,
             force=args.force,
             progress=not args.no_progress,
+            **({"block_cells": args.block_cells} if args.block_cells is not None else {}),
         )
     except (BuildError, ValueError) as exc:
         print(f"build_tables: error: {exc}", file=sys.stderr)

@@ -88,7 +88,7 @@ def solver_options() -> dict[str, Any]:
     }
 
 
-def _build_key(grid: Grid) -> str:
+def _build_key(grid: Grid, block_cells: int) -> str:
     text = json.dumps(
         {
             "grid": grid.digest,
@@ -102,7 +102,9 @@ def _build_key(grid: Grid) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
-def solve_block(grid: Grid, block: int) -> tuple[int, dict[str, np.ndarray]]:
+def solve_block(
+    grid: Grid, block: int, block_cells: int = BLOCK_CELLS
+) -> tuple[int, dict[str, np.ndarray]]:
     """Solve the cells of one block.
 
     Parameters
@@ -110,15 +112,17 @@ def solve_block(grid: Grid, block: int) -> tuple[int, dict[str, np.ndarray]]:
     grid : Grid
         The table grid.
     block : int
-        Block number; cells ``block*BLOCK_CELLS`` up to the next block, in C order.
+        Block number: cells ``block * block_cells`` up to the next block, in C order.
+    block_cells : int, optional
+        Cells per block.
 
     Returns
     -------
     tuple
         ``(block, arrays)`` with one array per stored variable.
     """
-    start = block * BLOCK_CELLS
-    stop = min(start + BLOCK_CELLS, grid.size)
+    start = block * block_cells
+    stop = min(start + block_cells, grid.size)
     pts = grid.cell_points(start, stop)
     out = solve_many(*(pts[name] for name in AXES))
     arrays = {name: getattr(out, name).astype(np.float32) for name in FLOAT_VARS}
@@ -248,9 +252,16 @@ def read_table_attrs(path: Path) -> dict[str, Any] | None:
     """Global attributes of an existing table, or None when it is not a readable table."""
     import h5py
 
+    def plain(v: Any) -> Any:
+        if isinstance(v, bytes):
+            return v.decode()
+        if isinstance(v, np.ndarray) and v.size == 1:
+            return v.item()
+        return v
+
     try:
         with h5py.File(path, "r") as f:
-            return {k: (v.decode() if isinstance(v, bytes) else v) for k, v in f.attrs.items()}
+            return {k: plain(v) for k, v in f.attrs.items()}
     except (OSError, ValueError):
         return None
 
@@ -259,6 +270,9 @@ def _check_output(path: Path) -> None:
     parent = path.parent
     if path.is_dir():
         msg = f"--out {str(path)!r} is a directory; give a file path inside it"
+        raise BuildError(msg)
+    if parent.exists() and not parent.is_dir():
+        msg = f"cannot create the output folder {str(parent)!r}: a file of that name exists"
         raise BuildError(msg)
     if not parent.exists():
         try:
@@ -287,6 +301,7 @@ def build(
     resume: bool = False,
     force: bool = False,
     progress: bool = True,
+    block_cells: int = BLOCK_CELLS,
 ) -> BuildSummary:
     """Solve every cell of ``grid`` and write the table to ``out``.
 
@@ -309,6 +324,8 @@ def build(
         Discard any checkpoint and rebuild, replacing an existing table.
     progress : bool, optional
         Show a progress bar with an estimate of the time left.
+    block_cells : int, optional
+        Cells per parallel task (and per checkpoint).
 
     Returns
     -------
@@ -368,8 +385,11 @@ def build(
             )
             raise BuildError(msg)
 
-    n_blocks = -(-grid.size // BLOCK_CELLS)
-    folder = out.parent / f".build-{out.name}-{_build_key(grid)}"
+    if isinstance(block_cells, bool) or not isinstance(block_cells, int) or block_cells < 1:
+        msg = f"--block-cells must be an integer >= 1, got {block_cells!r}"
+        raise BuildError(msg)
+    n_blocks = -(-grid.size // block_cells)
+    folder = out.parent / f".build-{out.name}-{_build_key(grid, block_cells)}"
     if force and folder.exists():
         shutil.rmtree(folder)
     folder.mkdir(exist_ok=True)
@@ -410,7 +430,9 @@ def build(
                         batch_size=1,
                         pre_dispatch="2*n_jobs" if backend != "dask" else "all",
                     )
-                    for block, arrays in runner(delayed(solve_block)(grid, b) for b in todo):
+                    for block, arrays in runner(
+                        delayed(solve_block)(grid, b, block_cells) for b in todo
+                    ):
                         _save_block(folder, block, arrays)
                         done[block] = arrays
                         bar.update(len(arrays["status"]))

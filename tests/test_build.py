@@ -1,0 +1,256 @@
+"""The table build: file layout, equality with direct solves, resume, atomicity, Dask."""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+import xarray as xr
+
+import build_tables
+from airbag_tables import Status, solve_many
+from airbag_tables.build import FLOAT_VARS, INT_VARS, build
+from airbag_tables.grid import AXES, Grid
+from airbag_tables.schema import SCHEMA_VERSION
+
+SMALL = {
+    "Q": {"start": 0.3, "stop": 3.0, "num": 5},
+    "R": {"start": 0.05, "stop": 0.5, "num": 4},
+    "S": {"values": [2.0, 10.0, 30.0]},
+    "k": {"values": [0.0, 0.5]},
+    "burst_psi": {"values": [0.0, 5.0]},
+}
+SMALL_TOML = """
+[Q]
+start = 0.3
+stop = 3.0
+num = 5
+[R]
+start = 0.05
+stop = 0.5
+num = 4
+[S]
+values = [2.0, 10.0, 30.0]
+[k]
+values = [0.0, 0.5]
+[burst_psi]
+values = [0.0, 5.0]
+"""
+
+
+def _data(path: Path) -> dict[str, np.ndarray]:
+    with xr.open_dataset(path, engine="h5netcdf") as ds:
+        return {v: ds[v].values.copy() for v in FLOAT_VARS + INT_VARS}
+
+
+def _sha(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+@pytest.fixture(scope="module")
+def small_table(tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("small") / "t.h5"
+    build(Grid.from_spec(SMALL), out, jobs=2, progress=False, block_cells=37)
+    return out
+
+
+def test_file_is_self_describing_and_matches_direct_solves(small_table: Path) -> None:
+    grid = Grid.from_spec(SMALL)
+    with xr.open_dataset(small_table, engine="h5netcdf") as ds:
+        assert ds.N.dims == AXES
+        assert ds.N.shape == grid.shape
+        for name in [*FLOAT_VARS, *INT_VARS, *AXES]:
+            assert ds[name].attrs["units"], name
+            assert ds[name].attrs["long_name"], name
+        assert list(ds.status.attrs["flag_values"]) == [s.value for s in Status]
+        assert ds.status.attrs["flag_meanings"].split() == [s.name.lower() for s in Status]
+        for key in (
+            "package_version",
+            "git_commit",
+            "solver",
+            "grid_spec",
+            "grid_digest",
+            "created",
+            "schema_version",
+            "references",
+        ):
+            assert key in ds.attrs, key
+        assert int(ds.attrs["schema_version"]) == SCHEMA_VERSION
+        assert Grid.from_json(ds.attrs["grid_spec"]).digest == grid.digest
+        pts = grid.cell_points(0, grid.size)
+        ref = solve_many(*(pts[a] for a in AXES))
+        for name in FLOAT_VARS:
+            np.testing.assert_allclose(
+                ds[name].values.ravel(), getattr(ref, name).astype(np.float32), rtol=0, atol=0
+            )
+        np.testing.assert_array_equal(ds.status.values.ravel(), ref.status)
+        np.testing.assert_array_equal(ds.bounces.values.ravel(), ref.bounces)
+    with h5py.File(small_table, "r") as f:  # plain h5py reads it too
+        assert f["N"].shape == grid.shape
+        assert f["N"].compression == "gzip"
+
+
+def test_build_is_deterministic(small_table: Path, tmp_path: Path) -> None:
+    out = tmp_path / "again.h5"
+    build(Grid.from_spec(SMALL), out, jobs=1, backend="sequential", progress=False, block_cells=100)
+    a, b = _data(small_table), _data(out)
+    for name in a:
+        np.testing.assert_array_equal(a[name], b[name])
+
+
+def test_existing_table_of_same_grid_is_up_to_date(small_table: Path) -> None:
+    before = _sha(small_table)
+    summary = build(Grid.from_spec(SMALL), small_table, progress=False, block_cells=37)
+    assert summary.up_to_date
+    assert _sha(small_table) == before
+
+
+def _cli(*args: str, cwd: Path) -> subprocess.Popen:
+    return subprocess.Popen(
+        [sys.executable, "-m", "build_tables", *args],
+        cwd=cwd,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        start_new_session=True,
+    )
+
+
+def test_killed_build_resumes_to_the_same_table_and_never_damages_the_old(tmp_path: Path) -> None:
+    grid_file = tmp_path / "g.toml"
+    grid_file.write_text(SMALL_TOML.replace("num = 5", "num = 40"))  # 960 * 8 cells
+    out = tmp_path / "t.h5"
+    # an existing table (of another grid) at the output path
+    build(Grid.from_spec(SMALL), out, progress=False)
+    old = _sha(out)
+    args = (
+        "--grid",
+        str(grid_file),
+        "--out",
+        str(out),
+        "--jobs",
+        "1",
+        "--block-cells",
+        "60",
+        "--resume",
+        "--no-progress",
+    )
+    proc = _cli(*args, cwd=tmp_path)
+    deadline = time.time() + 120
+    blocks = []
+    while time.time() < deadline and proc.poll() is None:
+        blocks = list(tmp_path.glob(".build-t.h5-*/block_*.npz"))
+        if len(blocks) >= 5:
+            break
+        time.sleep(0.05)
+    assert proc.poll() is None, "the build finished before it could be killed"
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert _sha(out) == old, "a killed build changed the existing table"
+    assert not list(tmp_path.glob(".t.h5.*.partial")), "a killed build left a partial file"
+    done_before = len(list(tmp_path.glob(".build-t.h5-*/block_*.npz")))
+    assert done_before >= 5
+    proc = _cli(*args, cwd=tmp_path)
+    stdout, stderr = proc.communicate(timeout=300)
+    assert proc.returncode == 0, stderr.decode()
+    assert "blocks resumed" in stdout.decode()
+    assert not list(tmp_path.glob(".build-t.h5-*")), "checkpoints are removed when done"
+    fresh = tmp_path / "fresh.h5"
+    build(Grid.from_toml(grid_file), fresh, jobs=2, progress=False, block_cells=500)
+    a, b = _data(out), _data(fresh)
+    for name in a:
+        np.testing.assert_array_equal(a[name], b[name])
+
+
+def test_dask_local_cluster_equals_loky(small_table: Path, tmp_path: Path) -> None:
+    pytest.importorskip("distributed")
+    out = tmp_path / "dask.h5"
+    build(Grid.from_spec(SMALL), out, jobs=2, backend="dask", progress=False, block_cells=37)
+    a, b = _data(small_table), _data(out)
+    for name in a:
+        np.testing.assert_array_equal(a[name], b[name])
+
+
+@pytest.mark.parametrize(
+    ("toml", "fragment"),
+    [
+        ("[Q]\nvalues = []\n", "the axis is empty"),
+        ("[R]\nvalues = [0.2, 0.1]\n", "strictly increasing"),
+        ("[S]\nvalues = [2.0, 2.0]\n", "strictly increasing"),
+        ("[R]\nvalues = [0.0, 0.1]\n", "must be > 0"),
+        ("[k]\nvalues = [-0.1, 0.1]\n", "must be >= 0"),
+        ("[Z]\nvalues = [1.0]\n", "unknown grid axes"),
+        ("[Q]\nstart = 0.1\nstop = 1\n", "missing ['num']"),
+        ("[Q]\nvalues = [0.0, 1.0]\nscale = 'log'\n", "log-scale axis needs values > 0"),
+        ("[Q\n", "not valid TOML"),
+    ],
+)
+def test_bad_grid_spec_is_a_clear_error(toml, fragment, tmp_path, capsys) -> None:
+    g = tmp_path / "bad.toml"
+    g.write_text(toml)
+    code = build_tables.main(["--grid", str(g), "--out", str(tmp_path / "x.h5"), "--no-progress"])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert fragment in err
+    assert "Traceback" not in err
+    assert not (tmp_path / "x.h5").exists()
+
+
+def test_existing_table_of_another_grid_is_not_overwritten(small_table, tmp_path, capsys) -> None:
+    out = tmp_path / "t.h5"
+    out.write_bytes(small_table.read_bytes())
+    before = _sha(out)
+    code = build_tables.main(["--quick", "--out", str(out), "--no-progress"])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert "another grid" in err
+    assert "--force" in err
+    assert _sha(out) == before
+
+
+def test_foreign_file_is_not_overwritten(tmp_path, capsys) -> None:
+    out = tmp_path / "notes.h5"
+    out.write_text("my notes")
+    assert build_tables.main(["--quick", "--out", str(out), "--no-progress"]) == 2
+    assert "not a readable table" in capsys.readouterr().err
+    assert out.read_text() == "my notes"
+
+
+def test_unwritable_output_is_a_clear_error(tmp_path, capsys) -> None:
+    ro = tmp_path / "ro"
+    ro.mkdir()
+    ro.chmod(0o500)
+    try:
+        if os.access(ro, os.W_OK):
+            pytest.skip("running as a user that can write anywhere (root)")
+        code = build_tables.main(["--quick", "--out", str(ro / "t.h5"), "--no-progress"])
+        assert code == 2
+        assert "not writable" in capsys.readouterr().err
+    finally:
+        ro.chmod(0o700)
+
+
+def test_output_that_is_a_directory_or_under_a_file(tmp_path, capsys) -> None:
+    assert build_tables.main(["--quick", "--out", str(tmp_path), "--no-progress"]) == 2
+    assert "is a directory" in capsys.readouterr().err
+    f = tmp_path / "file"
+    f.write_text("x")
+    assert build_tables.main(["--quick", "--out", str(f / "t.h5"), "--no-progress"]) == 2
+    assert "cannot create the output folder" in capsys.readouterr().err
+
+
+def test_bad_options(tmp_path, capsys) -> None:
+    assert build_tables.main(["--quick", "--out", str(tmp_path / "t.h5"), "--jobs", "0"]) == 2
+    assert "--jobs must be an integer >= 1" in capsys.readouterr().err
+    assert (
+        build_tables.main(["--quick", "--out", str(tmp_path / "t.h5"), "--scheduler", "tcp://x:1"])
+        == 2
+    )
+    assert "only used with --backend dask" in capsys.readouterr().err
