@@ -88,6 +88,18 @@ def solver_options() -> dict[str, Any]:
     }
 
 
+_CODE_FILES = ("constants.py", "model.py", "solver.py", "grid.py", "build.py", "schema.py")
+
+
+def code_digest() -> str:
+    """SHA-256 of the modules that determine a table's numbers and layout."""
+    h = hashlib.sha256()
+    here = Path(__file__).resolve().parent
+    for name in _CODE_FILES:
+        h.update((here / name).read_bytes())
+    return h.hexdigest()
+
+
 def _build_key(grid: Grid, block_cells: int) -> str:
     text = json.dumps(
         {
@@ -95,7 +107,8 @@ def _build_key(grid: Grid, block_cells: int) -> str:
             "version": __version__,
             "schema": SCHEMA_VERSION,
             "solver": solver_options(),
-            "block": BLOCK_CELLS,
+            "block": block_cells,
+            "code": code_digest(),
         },
         sort_keys=True,
     )
@@ -213,6 +226,7 @@ def to_dataset(grid: Grid, arrays: dict[str, np.ndarray]) -> Any:
             "schema_version": SCHEMA_VERSION,
             "package_version": __version__,
             "git_commit": git_commit(),
+            "code_digest": code_digest(),
             "solver": json.dumps(solver_options(), sort_keys=True),
             "grid_spec": grid.to_json(),
             "grid_digest": grid.digest,

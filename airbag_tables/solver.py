@@ -128,6 +128,21 @@ _EV_BURST = 2
 _EV_LIFTOFF = 3
 _EV_TOUCHDOWN = 4
 _EV_PEAK = 5
+_EV_REST = 6
+
+# Layout of the result vector of `integrate`.
+_N, _SIGMA, _T1, _P1, _ERES, _LIFTED, _BOUNCES, _TPEAK, _NSTEPS, _NFEV = range(10)
+_N1, _S2, _T1F, _ERES1 = range(10, 14)
+N_RESULTS = 14
+
+
+@njit(cache=True)
+def _counters(res, N, bounces, T_peak, n_steps, n_fev):
+    res[_N] = N
+    res[_BOUNCES] = bounces
+    res[_TPEAK] = T_peak
+    res[_NSTEPS] = n_steps
+    res[_NFEV] = n_fev
 
 
 @njit(cache=True)
@@ -157,6 +172,8 @@ def _event_value(kind, s, Qe, R, S, k, airborne, P_burst):
         return s[0] - P_burst
     if kind in (_EV_LIFTOFF, _EV_TOUCHDOWN):
         return s[1] - 1.0
+    if kind == _EV_REST:
+        return s[2]
     # _EV_PEAK: dP/dT on the continuous extension
     return derivatives(s[0], s[1], s[2], Qe, R, S, k, airborne)[0]
 
@@ -209,11 +226,11 @@ def _record(hist, n, t, s, cap):
 
 
 @njit(cache=True)
-def integrate(Q, R, S, k, P_burst, rtol, atol, t_max, max_steps, record, hist):
+def integrate(Q, R, S, k, P_burst, rtol, atol, t_max, max_steps, record, hist, res):
     """Integrate one landing; see the module docstring.
 
-    Returns ``(status, N, sigma, T1, P1, residual_energy, lifted, bounces, T_peak,
-    n_steps, n_fev, n_hist)``.
+    Writes the results into ``res`` (indices ``_N`` ... ``_ERES1``; NaN where undefined)
+    and returns ``(status, n_hist)``.
     """
     s = np.array([1.0, 1.0, -1.0])
     s_new = np.empty(3)
@@ -223,6 +240,8 @@ def integrate(Q, R, S, k, P_burst, rtol, atol, t_max, max_steps, record, hist):
     K = np.empty((7, 3))
     Qd = np.empty((3, 4))
     cap = hist.shape[0]
+    res[:] = np.nan
+    first_done = False
     t = 0.0
     sealed = P_burst > 1.0
     airborne = False
@@ -243,50 +262,14 @@ def integrate(Q, R, S, k, P_burst, rtol, atol, t_max, max_steps, record, hist):
     rejected_before = False
     while True:
         if t >= t_max:
-            return (
-                2,
-                N,
-                np.nan,
-                np.nan,
-                np.nan,
-                np.nan,
-                False,
-                bounces,
-                T_peak,
-                n_steps,
-                n_fev,
-                n_hist,
-            )
+            _counters(res, N, bounces, T_peak, n_steps, n_fev)
+            return 2, n_hist
         if n_steps >= max_steps:
-            return (
-                3,
-                N,
-                np.nan,
-                np.nan,
-                np.nan,
-                np.nan,
-                False,
-                bounces,
-                T_peak,
-                n_steps,
-                n_fev,
-                n_hist,
-            )
+            _counters(res, N, bounces, T_peak, n_steps, n_fev)
+            return 3, n_hist
         if h < h_min:
-            return (
-                4,
-                N,
-                np.nan,
-                np.nan,
-                np.nan,
-                np.nan,
-                False,
-                bounces,
-                T_peak,
-                n_steps,
-                n_fev,
-                n_hist,
-            )
+            _counters(res, N, bounces, T_peak, n_steps, n_fev)
+            return 4, n_hist
         n_steps += 1
         # --- one Dormand-Prince step -------------------------------------------
         for st in range(1, 6):
@@ -466,6 +449,23 @@ def integrate(Q, R, S, k, P_burst, rtol, atol, t_max, max_steps, record, hist):
                 T_peak = t_new
             if s[2] < 0.0 and s_new[2] >= 0.0:
                 bounces += 1
+                if not first_done:
+                    # First stroke ends at rest above the ground: record its values
+                    # continued to y = 0.15 (v^2 = 2 a (y - y_rest) near the turning
+                    # point gives a negative "sigma^2"), smooth across the bounce line.
+                    if not have_dense:
+                        _dense_coefficients(K, Qd)
+                        have_dense = True
+                    th = _locate(
+                        _EV_REST, s[2], s_new[2], s, h, Qd, Qe, R, S, k, airborne, P_burst, work
+                    )
+                    _dense(s, h, Qd, th, work)
+                    a_rest = R * retardation(work[0], S, k)
+                    res[_N1] = N
+                    res[_S2] = -2.0 * a_rest * (work[1] - GROUND_HEIGHT_RATIO)
+                    res[_T1F] = t + th * h
+                    res[_ERES1] = residual_energy(work[0], R, S, k, GROUND_HEIGHT_RATIO)
+                    first_done = True
                 # A sealed bag is conservative: every later compression is the same,
                 # so the burst pressure is never reached and the load never lands.
                 sealed_rebound = Qe == 0.0
@@ -475,38 +475,21 @@ def integrate(Q, R, S, k, P_burst, rtol, atol, t_max, max_steps, record, hist):
         if record:
             n_hist = _record(hist, n_hist, t, s, cap)
         if sealed_rebound:
-            return (
-                5,
-                N,
-                np.nan,
-                np.nan,
-                np.nan,
-                np.nan,
-                False,
-                bounces,
-                T_peak,
-                n_steps,
-                n_fev,
-                n_hist,
-            )
+            _counters(res, N, bounces, T_peak, n_steps, n_fev)
+            return 5, n_hist
         if kind == _EV_GROUND:
-            status = 0 if bounces == 0 else 1
-            e_res = residual_energy(s[0], R, S, k, GROUND_HEIGHT_RATIO)
-            lifted = retardation(s[0], S, k) >= 0.0
-            return (
-                status,
-                N,
-                -s[2],
-                t,
-                s[0],
-                e_res,
-                lifted,
-                bounces,
-                T_peak,
-                n_steps,
-                n_fev,
-                n_hist,
-            )
+            _counters(res, N, bounces, T_peak, n_steps, n_fev)
+            res[_SIGMA] = -s[2]
+            res[_T1] = t
+            res[_P1] = s[0]
+            res[_ERES] = residual_energy(s[0], R, S, k, GROUND_HEIGHT_RATIO)
+            res[_LIFTED] = 1.0 if retardation(s[0], S, k) >= 0.0 else 0.0
+            if not first_done:
+                res[_N1] = N
+                res[_S2] = s[2] * s[2]
+                res[_T1F] = t
+                res[_ERES1] = res[_ERES]
+            return (0 if bounces == 0 else 1), n_hist
         if kind == _EV_BURST:
             sealed = False
             Qe = Q
@@ -531,19 +514,24 @@ def integrate(Q, R, S, k, P_burst, rtol, atol, t_max, max_steps, record, hist):
 @njit(cache=True)
 def _integrate_batch(Q, R, S, k, P_burst, rtol, atol, t_max, max_steps, out_f, out_i):
     dummy = np.empty((1, 4))
+    res = np.empty(N_RESULTS)
     for j in range(Q.shape[0]):
-        st, N, sig, T1, P1, e_res, lifted, nb, _, ns, _, _ = integrate(
-            Q[j], R[j], S[j], k[j], P_burst[j], rtol, atol, t_max, max_steps, False, dummy
+        st, _ = integrate(
+            Q[j], R[j], S[j], k[j], P_burst[j], rtol, atol, t_max, max_steps, False, dummy, res
         )
-        out_f[0, j] = N if st <= 1 else np.nan
-        out_f[1, j] = sig
-        out_f[2, j] = T1
-        out_f[3, j] = P1
-        out_f[4, j] = e_res
+        out_f[0, j] = res[_N] if st <= 1 else np.nan
+        out_f[1, j] = res[_SIGMA]
+        out_f[2, j] = res[_T1]
+        out_f[3, j] = res[_P1]
+        out_f[4, j] = res[_ERES]
+        out_f[5, j] = res[_N1]
+        out_f[6, j] = res[_S2]
+        out_f[7, j] = res[_T1F]
+        out_f[8, j] = res[_ERES1]
         out_i[0, j] = st
-        out_i[1, j] = nb
-        out_i[2, j] = 1 if lifted else 0
-        out_i[3, j] = ns
+        out_i[1, j] = int(res[_BOUNCES])
+        out_i[2, j] = 1 if res[_LIFTED] == 1.0 else 0
+        out_i[3, j] = int(res[_NSTEPS])
 
 
 def _rejit(dispatcher: Any, bindings: dict[str, Any]) -> Any:
@@ -599,6 +587,15 @@ class Solution:
         i.e. ``P1 >= 1 + 1/S`` for inextensible fabric).
     T_peak : float
         Time of the peak retardation [-].
+    N_first, sigma2_first, T1_first, residual_energy_first : float
+        The first stroke, continued smoothly across the bounce line: for a load that
+        lands in one stroke, N, sigma^2, T1 and residual energy; for one that first
+        comes to rest at height ``y_r`` above the ground, the peak so far, the
+        negative ``-2 a (y_r - 0.15)`` (``a`` its acceleration at rest: the turning
+        point's ``v^2 = 2 a (y - y_r)`` continued to the ground), and the time and
+        residual energy at rest [g], [-], [-], [-]. Where the load first nearly stops
+        high above the ground and then re-accelerates, sigma does not fall to 0 at the
+        bounce line and these jump across it; they are not tabulated.
     status : Status
         Outcome; ``success`` is true when the load landed.
     n_steps, n_fev : int
@@ -623,6 +620,10 @@ class Solution:
     status: Status
     n_steps: int
     n_fev: int
+    N_first: float = np.nan
+    sigma2_first: float = np.nan
+    T1_first: float = np.nan
+    residual_energy_first: float = np.nan
     history: Any = field(default=None, repr=False, compare=False)
 
     @property
@@ -667,7 +668,8 @@ class Solutions:
     """Results of :func:`solve_many`, numpy arrays of the broadcast input shape.
 
     Float results (``N``, ``sigma``, ``T1``, ``P1``, ``residual_energy``) are NaN where
-    ``status`` says the load did not land; ``status`` holds :class:`Status` codes.
+    ``status`` says the load did not land; ``status`` holds :class:`Status` codes. The
+    ``*_first`` arrays are the first stroke's values, as in :class:`Solution`.
     """
 
     Q: np.ndarray
@@ -684,6 +686,10 @@ class Solutions:
     lifted: np.ndarray
     status: np.ndarray
     n_steps: np.ndarray
+    N_first: np.ndarray
+    sigma2_first: np.ndarray
+    T1_first: np.ndarray
+    residual_energy_first: np.ndarray
 
     @property
     def success(self) -> np.ndarray:
@@ -815,7 +821,8 @@ def solve(
     cap = 2 * max_steps + 8 if history else 1
     hist = np.empty((cap, 4))
     kernel = _kernels(law)[0]
-    st, N, sig, T1, P1, e_res, lifted, nb, T_peak, ns, nf, nh = kernel(
+    res = np.empty(N_RESULTS)
+    st, nh = kernel(
         Qv,
         Rv,
         Sv,
@@ -827,6 +834,7 @@ def solve(
         int(max_steps),
         history,
         hist,
+        res,
     )
     status = Status(st)
     landed = status.landed
@@ -837,17 +845,21 @@ def solve(
         S=Sv,
         k=kv,
         burst_psi=bv,
-        N=float(N) if landed else np.nan,
-        sigma=float(sig),
-        T1=float(T1),
-        P1=float(P1),
-        residual_energy=float(e_res),
-        bounces=int(nb),
-        lifted=bool(lifted),
-        T_peak=float(T_peak) if landed else np.nan,
+        N=float(res[_N]) if landed else np.nan,
+        sigma=float(res[_SIGMA]),
+        T1=float(res[_T1]),
+        P1=float(res[_P1]),
+        residual_energy=float(res[_ERES]),
+        bounces=int(res[_BOUNCES]),
+        lifted=bool(res[_LIFTED] == 1.0),
+        T_peak=float(res[_TPEAK]) if landed else np.nan,
+        N_first=float(res[_N1]),
+        sigma2_first=float(res[_S2]),
+        T1_first=float(res[_T1F]),
+        residual_energy_first=float(res[_ERES1]),
         status=status,
-        n_steps=int(ns),
-        n_fev=int(nf),
+        n_steps=int(res[_NSTEPS]),
+        n_fev=int(res[_NFEV]),
         history=hist_ds,
     )
 
@@ -933,7 +945,7 @@ def solve_many(
     shape = arrays["Q"].shape
     flat = {name: np.ascontiguousarray(a, dtype=np.float64).ravel() for name, a in arrays.items()}
     n = flat["Q"].size
-    out_f = np.empty((5, n))
+    out_f = np.empty((9, n))
     out_i = np.empty((4, n), dtype=np.int64)
     P_burst = burst_pressure_ratio(flat["burst_psi"])
     inputs = (flat["Q"], flat["R"], flat["S"], flat["k"], P_burst)
@@ -954,4 +966,8 @@ def solve_many(
         lifted=out_i[2].reshape(shape).astype(bool),
         status=out_i[0].reshape(shape).astype(np.int8),
         n_steps=out_i[3].reshape(shape).astype(np.int32),
+        N_first=out_f[5].reshape(shape),
+        sigma2_first=out_f[6].reshape(shape),
+        T1_first=out_f[7].reshape(shape),
+        residual_energy_first=out_f[8].reshape(shape),
     )

@@ -4,10 +4,15 @@
 ``data/airbag_tables.h5`` by default) into memory. :meth:`Tables.lookup` interpolates
 N, sigma, T1 and residual energy at any (Q, R, S, k, burst_psi) inside the grid, across
 every axis (S included), with 4-point (cubic Lagrange) interpolation along each axis in
-the axis's own coordinate (log Q, log R, log S, linear k and burst). Only cells where
-the load landed in one stroke take part: a query whose 4x4x4x4x4 neighbourhood touches
-a cell that bounced or never landed falls back to multilinear interpolation on its
-2x2x2x2x2 corners when those all landed, and is marked invalid (NaN) otherwise.
+the axis's own coordinate (log Q, log R, log S, linear k and burst).
+
+Bounces are not smeared into their neighbours: only cells where the load landed in one
+stroke take part. A query whose 4x4x4x4x4 neighbourhood touches a cell that bounced,
+never landed or whose patch never burst falls back to multilinear interpolation on its
+2x2x2x2x2 corners when those all landed in one stroke (``Source.LINEAR``), and is
+flagged ``Source.BOUNCES`` (NaN) otherwise; ``direct=True`` solves such queries instead.
+The bounce line is a true discontinuity: a load that nearly stops above the ground and
+re-accelerates lands at a finite sigma on one side and rebounds on the other.
 
 :meth:`Tables.invert` and the other inversions find the orifice and height parameters
 that meet design targets: first on the table, then polished by direct solves.
@@ -35,6 +40,28 @@ from .solver import Status, solve, solve_many
 LOOKUP_VARS: tuple[str, ...] = ("N", "sigma", "T1", "residual_energy")
 
 
+def _to_smooth(v: np.ndarray) -> np.ndarray:
+    """Interpolation coordinates of the quantities: log(N + 1), sigma, log(T1), E_res.
+
+    N + 1 (the peak gauge pressure times S) and T1 are positive and vary roughly as
+    powers of Q, R and S, so their logarithms are closer to linear in log Q, log R,
+    log S; measured, this halves the lookup error in N and T1 (benchmarks/).
+    """
+    out = v.copy()
+    with np.errstate(invalid="ignore", divide="ignore"):
+        out[..., 0] = np.log(v[..., 0] + 1.0)
+        out[..., 2] = np.log(v[..., 2])
+    return out
+
+
+def _from_smooth(u: np.ndarray) -> np.ndarray:
+    """Inverse of :func:`_to_smooth`."""
+    out = u.copy()
+    out[..., 0] = np.exp(u[..., 0]) - 1.0
+    out[..., 2] = np.exp(u[..., 2])
+    return out
+
+
 class Source(enum.IntEnum):
     """Where a looked-up value came from."""
 
@@ -42,6 +69,7 @@ class Source(enum.IntEnum):
     LINEAR = 1
     SOLVED = 2
     INVALID = 3
+    BOUNCES = 4
 
     @property
     def message(self) -> str:
@@ -63,14 +91,8 @@ class TableError(Exception):
 
 
 @njit(cache=True)
-def _weights(u, nodes, order, w, first):
-    """Lagrange weights of ``order`` nodes around ``u``; returns (first node index)."""
+def _interval(u, nodes):
     n = nodes.shape[0]
-    if n == 1:
-        first[0] = 0
-        w[0] = 1.0
-        return 1
-    # interval containing u
     lo, hi = 0, n - 1
     while hi - lo > 1:
         mid = (lo + hi) // 2
@@ -78,75 +100,120 @@ def _weights(u, nodes, order, w, first):
             lo = mid
         else:
             hi = mid
-    m = order if n >= order else 2
-    start = lo - (m // 2 - 1)
-    start = max(0, min(start, n - m))
+    return lo
+
+
+@njit(cache=True)
+def _lagrange(u, nodes, start, m, w):
     for j in range(m):
         wj = 1.0
         for i in range(m):
             if i != j:
                 wj *= (u - nodes[start + i]) / (nodes[start + j] - nodes[start + i])
         w[j] = wj
-    first[0] = start
-    return m
+
+
+@njit(cache=True)
+def _line_ok(ok, corner, axis, start, m):
+    idx = corner.copy()
+    for j in range(m):
+        idx[axis] = start + j
+        if not ok[idx[0], idx[1], idx[2], idx[3], idx[4]]:
+            return False
+    return True
+
+
+@njit(cache=True)
+def _accumulate(values, ok, first, cnt, w, acc):
+    """Weighted sum over the stencil; False when a stencil cell is not usable."""
+    acc[:] = 0.0
+    nq = values.shape[5]
+    for a in range(cnt[0]):
+        ia = first[0] + a
+        for b in range(cnt[1]):
+            ib = first[1] + b
+            wab = w[0, a] * w[1, b]
+            for c in range(cnt[2]):
+                ic = first[2] + c
+                wabc = wab * w[2, c]
+                for d in range(cnt[3]):
+                    id_ = first[3] + d
+                    wabcd = wabc * w[3, d]
+                    for e in range(cnt[4]):
+                        ie = first[4] + e
+                        if not ok[ia, ib, ic, id_, ie]:
+                            return False
+                        ww = wabcd * w[4, e]
+                        for q in range(nq):
+                            acc[q] += ww * values[ia, ib, ic, id_, ie, q]
+    return True
 
 
 @njit(cache=True)
 def _interp(values, ok, nodes0, nodes1, nodes2, nodes3, nodes4, U, out, source):
-    """Interpolate packed ``values[..., q]`` at transformed points ``U`` (n, 5)."""
+    """Interpolate packed ``values[..., q]`` at transformed points ``U`` (n, 5).
+
+    Per point: the centred 4-point stencil on every axis; if it touches an unusable
+    cell, each axis takes the first 4-point stencil (centred, shifted up, shifted down)
+    whose nodes are usable along the axis through the nearest corner, or its 2-point
+    interval; if that product still touches one, plain multilinear; else flagged.
+    """
     nq = values.shape[5]
     w = np.zeros((5, 4))
     first = np.zeros(5, dtype=np.int64)
     cnt = np.zeros(5, dtype=np.int64)
-    f1 = np.zeros(1, dtype=np.int64)
+    lo = np.zeros(5, dtype=np.int64)
+    corner = np.zeros(5, dtype=np.int64)
     acc = np.zeros(nq)
+    nodes = (nodes0, nodes1, nodes2, nodes3, nodes4)
     for p in range(U.shape[0]):
-        for order in (4, 2):
-            cnt[0] = _weights(U[p, 0], nodes0, order, w[0], f1)
-            first[0] = f1[0]
-            cnt[1] = _weights(U[p, 1], nodes1, order, w[1], f1)
-            first[1] = f1[0]
-            cnt[2] = _weights(U[p, 2], nodes2, order, w[2], f1)
-            first[2] = f1[0]
-            cnt[3] = _weights(U[p, 3], nodes3, order, w[3], f1)
-            first[3] = f1[0]
-            cnt[4] = _weights(U[p, 4], nodes4, order, w[4], f1)
-            first[4] = f1[0]
-            acc[:] = 0.0
-            good = True
-            for a in range(cnt[0]):
-                ia = first[0] + a
-                for b in range(cnt[1]):
-                    ib = first[1] + b
-                    wab = w[0, a] * w[1, b]
-                    for c in range(cnt[2]):
-                        ic = first[2] + c
-                        wabc = wab * w[2, c]
-                        for d in range(cnt[3]):
-                            id_ = first[3] + d
-                            wabcd = wabc * w[3, d]
-                            for e in range(cnt[4]):
-                                ie = first[4] + e
-                                if not ok[ia, ib, ic, id_, ie]:
-                                    good = False
-                                    break
-                                ww = wabcd * w[4, e]
-                                for q in range(nq):
-                                    acc[q] += ww * values[ia, ib, ic, id_, ie, q]
-                            if not good:
+        for ax in range(5):
+            nd = nodes[ax]
+            n = nd.shape[0]
+            if n == 1:
+                lo[ax] = 0
+                corner[ax] = 0
+            else:
+                lo[ax] = _interval(U[p, ax], nd)
+                t = (U[p, ax] - nd[lo[ax]]) / (nd[lo[ax] + 1] - nd[lo[ax]])
+                corner[ax] = lo[ax] if t < 0.5 else lo[ax] + 1
+        done = False
+        for attempt in range(3):
+            all_cubic = True
+            for ax in range(5):
+                nd = nodes[ax]
+                n = nd.shape[0]
+                if n == 1:
+                    first[ax], cnt[ax] = 0, 1
+                    w[ax, 0] = 1.0
+                    continue
+                m = 2
+                start = lo[ax]
+                if attempt < 2 and n >= 4:
+                    centred = max(0, min(lo[ax] - 1, n - 4))
+                    if attempt == 0:
+                        m, start = 4, centred
+                    else:
+                        for cand in (centred, lo[ax], lo[ax] - 2):
+                            c = max(0, min(cand, n - 4))
+                            if (
+                                c <= lo[ax]
+                                and lo[ax] + 1 <= c + 3
+                                and _line_ok(ok, corner, ax, c, 4)
+                            ):
+                                m, start = 4, c
                                 break
-                        if not good:
-                            break
-                    if not good:
-                        break
-                if not good:
-                    break
-            if good:
+                if m == 2:
+                    all_cubic = False
+                first[ax], cnt[ax] = start, m
+                _lagrange(U[p, ax], nd, start, m, w[ax])
+            if _accumulate(values, ok, first, cnt, w, acc):
                 for q in range(nq):
                     out[p, q] = acc[q]
-                source[p] = 0 if order == 4 else 1
+                source[p] = 0 if all_cubic else 1
+                done = True
                 break
-        else:
+        if not done:
             for q in range(nq):
                 out[p, q] = np.nan
             source[p] = 3
@@ -167,7 +234,8 @@ class Lookup:
     residual_energy : ndarray
         Residual gas energy over descent kinetic energy [-].
     source : ndarray of int8
-        :class:`Source` codes; NaN values go with ``Source.INVALID``.
+        :class:`Source` codes; NaN values go with ``Source.INVALID`` and
+        ``Source.BOUNCES``.
     """
 
     N: np.ndarray
@@ -179,7 +247,7 @@ class Lookup:
     @property
     def valid(self) -> np.ndarray:
         """True where the values are numbers (interpolated or solved)."""
-        return self.source != Source.INVALID
+        return self.source <= Source.SOLVED
 
     @property
     def useful(self) -> np.ndarray:
@@ -267,7 +335,9 @@ class Tables:
         self.path = path
         self.grid = Grid.from_json(dataset.attrs["grid_spec"])
         self._values = np.ascontiguousarray(
-            np.stack([dataset[v].values.astype(np.float64) for v in LOOKUP_VARS], axis=-1)
+            _to_smooth(
+                np.stack([dataset[v].values.astype(np.float64) for v in LOOKUP_VARS], axis=-1)
+            )
         )
         self._ok = np.ascontiguousarray(dataset["status"].values == Status.LANDED)
         self._nodes = [
@@ -344,10 +414,12 @@ class Tables:
 
         Examples
         --------
+        RAE drop 1 (Browning Table 1; a direct solve gives N = 7.513, sigma = 0.233):
+
         >>> t = open_tables()
         >>> r = t.lookup(1.38, 0.179, 22.2)
-        >>> round(float(r.N), 1), round(float(r.sigma), 2)
-        (7.5, 0.23)
+        >>> round(float(r.N), 1), round(float(r.sigma), 2), Source(int(r.source)).name
+        (7.5, 0.24, 'LINEAR')
         """
         arrays = broadcast_inputs(
             {"Q": Q, "R": R, "S": S, "k": k, "burst_psi": burst_psi}, domains=DOMAIN
@@ -370,16 +442,18 @@ class Tables:
             o = np.empty((idx.size, len(LOOKUP_VARS)))
             s = np.empty(idx.size, dtype=np.int8)
             _interp(self._values, self._ok, *self._nodes, U, o, s)
+            o = _from_smooth(o)
+            s[s == Source.INVALID] = Source.BOUNCES
             out[idx] = o
             source[idx] = s
         if direct:
-            need = np.flatnonzero(source == Source.INVALID)
+            need = np.flatnonzero(source >= Source.INVALID)
             if need.size:
                 sol = solve_many(*(flat[name][need] for name in AXES))
                 landed = sol.success
                 for j, name in enumerate(LOOKUP_VARS):
                     out[need, j] = np.where(landed, getattr(sol, name), np.nan)
-                source[need] = np.where(landed, Source.SOLVED, Source.INVALID)
+                source[need] = np.where(landed, Source.SOLVED, source[need])
         return Lookup(
             *(out[:, j].reshape(shape) for j in range(len(LOOKUP_VARS))),
             source=source.reshape(shape),
@@ -726,7 +800,7 @@ def open_tables(path: str | Path | None = None) -> Tables:
         msg = f"table file {str(p)!r} does not exist; {rebuild}"
         raise TableError(msg)
     try:
-        ds = xr.open_dataset(p, engine="h5netcdf").load()
+        ds = xr.open_dataset(p, engine="h5netcdf", phony_dims="sort").load()
     except Exception as exc:  # h5py/h5netcdf raise OSError, ValueError, KeyError...
         msg = f"table file {str(p)!r} cannot be read ({type(exc).__name__}: {exc}); {rebuild}"
         raise TableError(msg) from None

@@ -1,0 +1,241 @@
+"""Physical bag <-> non-dimensional Q, R, S, in the study's imperial units or in SI.
+
+Every conversion uses the study's standard atmosphere (:mod:`airbag_tables.constants`):
+``c = 1116.4 ft/s``, ``gamma = 1.4``, ``p_a = 2116.8 lbf/ft^2``, ``g = 32.2 ft/s^2``. SI
+inputs are converted exactly to feet, pounds and seconds first (1 ft = 0.3048 m,
+1 lb = 0.45359237 kg), so that the same bag gives the same Q, R, S in either system.
+Mass is in pounds (the study's "load of M lb", weight M lbf at g).
+
+.. math::
+    Q = \\frac{a c}{B u_0 \\sqrt{\\gamma}}, \\quad R = \\frac{h_0 g}{u_0^2}, \\quad
+    S = \\frac{B p_a}{M g}
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ._validation import check_scalar
+from .constants import AMBIENT_PRESSURE_LBF_FT2, GAMMA, GRAVITY_FT_S2, SPEED_OF_SOUND_FT_S
+
+#: Exact conversion factors.
+FT: float = 0.3048  # [m/ft]
+LB: float = 0.45359237  # [kg/lb]
+IN: float = 1.0 / 12.0  # [ft/in]
+
+#: The study's factor in ``Q = 943.6 a / (B u0)`` (u0 in ft/s) [ft/s].
+Q_FACTOR: float = SPEED_OF_SOUND_FT_S / math.sqrt(GAMMA)
+
+
+@dataclass(frozen=True)
+class Bag:
+    """A physical bag in the study's units.
+
+    Attributes
+    ----------
+    mass_lb : float
+        Load carried by the bag [lb].
+    base_area_ft2 : float
+        Base area B [ft^2].
+    orifice_area_ft2 : float
+        Total orifice area a [ft^2].
+    height_ft : float
+        Initial bag height h0 [ft].
+    descent_speed_ft_s : float
+        Descent speed u0 [ft/s].
+    """
+
+    mass_lb: float
+    base_area_ft2: float
+    orifice_area_ft2: float
+    height_ft: float
+    descent_speed_ft_s: float
+
+    @property
+    def diameter_ft(self) -> float:
+        """Diameter of a circular base of this area [ft]."""
+        return math.sqrt(4.0 * self.base_area_ft2 / math.pi)
+
+    @property
+    def loading_lb_ft2(self) -> float:
+        """Load per unit base area [lb/ft^2]."""
+        return self.mass_lb / self.base_area_ft2
+
+
+def circle_area(diameter: float) -> float:
+    """Area of a circle of the given diameter (same length unit, squared)."""
+    return math.pi * diameter**2 / 4.0
+
+
+def bag_imperial(
+    mass_lb: float,
+    descent_speed_ft_s: float,
+    height_ft: float,
+    *,
+    base_area_ft2: float | None = None,
+    diameter_ft: float | None = None,
+    orifice_area_ft2: float | None = None,
+    orifice_diameter_in: float | None = None,
+    orifice_count: int = 1,
+) -> Bag:
+    """A bag from imperial quantities; give the base as area or diameter, the orifice likewise.
+
+    Parameters
+    ----------
+    mass_lb : float
+        Load on this bag [lb].
+    descent_speed_ft_s : float
+        Descent speed [ft/s].
+    height_ft : float
+        Initial bag height [ft].
+    base_area_ft2, diameter_ft : float
+        Base area [ft^2] or bag diameter [ft] (one of them).
+    orifice_area_ft2, orifice_diameter_in : float
+        Total orifice area [ft^2], or diameter of each circular orifice [in].
+    orifice_count : int, optional
+        Number of orifices of ``orifice_diameter_in``.
+
+    Returns
+    -------
+    Bag
+    """
+    if (base_area_ft2 is None) == (diameter_ft is None):
+        msg = "give exactly one of `base_area_ft2` and `diameter_ft`"
+        raise ValueError(msg)
+    if (orifice_area_ft2 is None) == (orifice_diameter_in is None):
+        msg = "give exactly one of `orifice_area_ft2` and `orifice_diameter_in`"
+        raise ValueError(msg)
+    B = (
+        check_scalar("base_area_ft2", base_area_ft2, low=0.0, low_open=True)
+        if base_area_ft2 is not None
+        else circle_area(check_scalar("diameter_ft", diameter_ft, low=0.0, low_open=True))
+    )
+    if orifice_area_ft2 is not None:
+        a = check_scalar("orifice_area_ft2", orifice_area_ft2, low=0.0)
+    else:
+        d = check_scalar("orifice_diameter_in", orifice_diameter_in, low=0.0) * IN
+        if (
+            isinstance(orifice_count, bool)
+            or not isinstance(orifice_count, int)
+            or orifice_count < 1
+        ):
+            msg = f"`orifice_count` must be an integer >= 1, got {orifice_count!r}"
+            raise ValueError(msg)
+        a = orifice_count * circle_area(d)
+    return Bag(
+        mass_lb=check_scalar("mass_lb", mass_lb, low=0.0, low_open=True),
+        base_area_ft2=B,
+        orifice_area_ft2=a,
+        height_ft=check_scalar("height_ft", height_ft, low=0.0, low_open=True),
+        descent_speed_ft_s=check_scalar(
+            "descent_speed_ft_s", descent_speed_ft_s, low=0.0, low_open=True
+        ),
+    )
+
+
+def bag_si(
+    mass_kg: float,
+    descent_speed_m_s: float,
+    height_m: float,
+    *,
+    base_area_m2: float | None = None,
+    diameter_m: float | None = None,
+    orifice_area_m2: float | None = None,
+    orifice_diameter_m: float | None = None,
+    orifice_count: int = 1,
+) -> Bag:
+    """A bag from SI quantities (converted exactly to the study's units).
+
+    Parameters
+    ----------
+    mass_kg : float
+        Load on this bag [kg].
+    descent_speed_m_s : float
+        Descent speed [m/s].
+    height_m : float
+        Initial bag height [m].
+    base_area_m2, diameter_m : float
+        Base area [m^2] or bag diameter [m] (one of them).
+    orifice_area_m2, orifice_diameter_m : float
+        Total orifice area [m^2], or diameter of each circular orifice [m].
+    orifice_count : int, optional
+        Number of orifices of ``orifice_diameter_m``.
+
+    Returns
+    -------
+    Bag
+    """
+    for name, value in (
+        ("mass_kg", mass_kg),
+        ("descent_speed_m_s", descent_speed_m_s),
+        ("height_m", height_m),
+    ):
+        check_scalar(name, value, low=0.0, low_open=True)
+    return bag_imperial(
+        mass_kg / LB,
+        descent_speed_m_s / FT,
+        height_m / FT,
+        base_area_ft2=None if base_area_m2 is None else base_area_m2 / FT**2,
+        diameter_ft=None if diameter_m is None else diameter_m / FT,
+        orifice_area_ft2=None if orifice_area_m2 is None else orifice_area_m2 / FT**2,
+        orifice_diameter_in=None if orifice_diameter_m is None else orifice_diameter_m / FT / IN,
+        orifice_count=orifice_count,
+    )
+
+
+def parameters(bag: Bag) -> tuple[float, float, float]:
+    """Q, R, S of a physical bag.
+
+    Parameters
+    ----------
+    bag : Bag
+        The bag.
+
+    Returns
+    -------
+    tuple of float
+        ``(Q, R, S)`` [-].
+
+    Examples
+    --------
+    RAE drop 1 (Browning Table 1): 34 in bag, 38.5 in high, two 4.5 in orifices, 600 lb,
+    24 ft/s; printed Q = 1.38, R = 0.179, S = 22.2.
+
+    >>> bag = bag_imperial(600, 24, 38.5 / 12, diameter_ft=34 / 12,
+    ...                    orifice_diameter_in=4.5, orifice_count=2)
+    >>> [round(x, 3) for x in parameters(bag)]
+    [1.377, 0.179, 22.244]
+    """
+    Q = Q_FACTOR * bag.orifice_area_ft2 / (bag.base_area_ft2 * bag.descent_speed_ft_s)
+    R = bag.height_ft * GRAVITY_FT_S2 / bag.descent_speed_ft_s**2
+    S = bag.base_area_ft2 * AMBIENT_PRESSURE_LBF_FT2 / bag.mass_lb
+    return Q, R, S
+
+
+def height_ft(R: float, descent_speed_ft_s: float) -> float:
+    """Bag height for a height parameter, ``h0 = R u0^2 / g`` [ft]."""
+    return R * descent_speed_ft_s**2 / GRAVITY_FT_S2
+
+
+def orifice_area_ft2(Q: float, base_area_ft2: float, descent_speed_ft_s: float) -> float:
+    """Orifice area for an orifice parameter, ``a = B Q u0 / 943.6`` [ft^2]."""
+    return base_area_ft2 * Q * descent_speed_ft_s / Q_FACTOR
+
+
+def mass_lb(S: float, base_area_ft2: float) -> float:
+    """Load for a loading parameter, ``M = B p_a / (S g)`` in lb [lb]."""
+    return base_area_ft2 * AMBIENT_PRESSURE_LBF_FT2 / S
+
+
+def bag_from_parameters(
+    Q: float, R: float, S: float, base_area_ft2: float, descent_speed_ft_s: float
+) -> Bag:
+    """The physical bag with given Q, R, S, base area [ft^2] and descent speed [ft/s]."""
+    return Bag(
+        mass_lb=mass_lb(S, base_area_ft2),
+        base_area_ft2=base_area_ft2,
+        orifice_area_ft2=orifice_area_ft2(Q, base_area_ft2, descent_speed_ft_s),
+        height_ft=height_ft(R, descent_speed_ft_s),
+        descent_speed_ft_s=descent_speed_ft_s,
+    )

@@ -1,0 +1,173 @@
+"""The lookup and inverse design on the shipped table."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+
+from airbag_tables import Source, Status, TableError, open_tables, solve, solve_many
+from airbag_tables.build import DEFAULT_TABLE_PATH
+from airbag_tables.grid import AXES, DEFAULT_GRID
+from airbag_tables.schema import SCHEMA_VERSION
+
+
+@pytest.fixture(scope="module")
+def tables():
+    return open_tables()
+
+
+def test_shipped_table_matches_the_package(tables) -> None:
+    assert tables.path == DEFAULT_TABLE_PATH
+    assert int(tables.dataset.attrs["schema_version"]) == SCHEMA_VERSION
+    assert tables.grid.digest == DEFAULT_GRID.digest
+
+
+def test_shipped_table_equals_fresh_solves(tables) -> None:
+    # shipped data never drifts from the code: 300 random cells solved again
+    rng = np.random.default_rng(2026)
+    cells = rng.choice(DEFAULT_GRID.size, 300, replace=False)
+    idx = np.unravel_index(cells, DEFAULT_GRID.shape)
+    pts = [a.array[i] for a, i in zip(DEFAULT_GRID.axes, idx, strict=True)]
+    sol = solve_many(*pts)
+    ds = tables.dataset
+    np.testing.assert_array_equal(ds.status.values[idx], sol.status)
+    np.testing.assert_array_equal(ds.bounces.values[idx], sol.bounces)
+    for name in ("N", "sigma", "T1", "P1", "residual_energy"):
+        np.testing.assert_array_equal(ds[name].values[idx], getattr(sol, name).astype(np.float32))
+
+
+def test_lookup_reproduces_grid_nodes(tables) -> None:
+    ds = tables.dataset
+    landed = np.argwhere(ds.status.values == Status.LANDED)[::5000]
+    pts = [DEFAULT_GRID.axes[j].array[landed[:, j]] for j in range(5)]
+    res = tables.lookup(*pts)
+    ok = res.valid
+    assert ok.mean() > 0.5
+    for name in ("N", "sigma", "T1"):
+        table = ds[name].values[tuple(landed.T)]
+        np.testing.assert_allclose(getattr(res, name)[ok], table[ok], rtol=1e-5, atol=1e-6)
+
+
+def test_lookup_accuracy_against_direct_solves(tables) -> None:
+    # Off-grid points whose direct solve is a useful bag (5 <= N <= 14, sigma <= 0.5,
+    # T1 <= 3). Measured on 2000 points (README): p99 errors 3.2 % in N, 0.025 in sigma,
+    # 0.052 in T1 on the 54 % that are interpolated; these bounds are that measurement
+    # with a margin, so a worse table or interpolator fails here.
+    import sys
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    from lookup_accuracy import measure
+
+    err = measure(tables, 300, seed=5)
+    assert err["valid"].mean() > 0.4
+    assert np.percentile(err["N"], 99) < 0.05
+    assert np.percentile(err["sigma"], 99) < 0.04
+    assert np.percentile(err["T1"], 99) < 0.08
+    assert np.median(err["N"]) < 0.006
+
+
+def test_bounce_region_is_flagged_not_smeared(tables) -> None:
+    # Q = 0.2, R = 0.3, S = 20: the load rebounds five times before landing.
+    res = tables.lookup(0.2, 0.3, 20.0)
+    assert res.source == Source.BOUNCES
+    assert np.isnan(res.N)
+    assert not res.valid
+    direct = tables.lookup(0.2, 0.3, 20.0, direct=True)
+    sol = solve(0.2, 0.3, 20.0)
+    assert direct.source == Source.SOLVED
+    assert float(direct.sigma) == pytest.approx(sol.sigma, rel=1e-12)
+
+
+def test_out_of_range_names_axis_value_and_range(tables) -> None:
+    with pytest.raises(ValueError, match=r"`S` = 80 is outside the table's range 1.5 to 40"):
+        tables.lookup(1.0, 0.2, 80.0)
+    res = tables.lookup(1.0, 0.2, 80.0, direct=True)
+    assert res.source == Source.SOLVED
+    assert float(res.N) == pytest.approx(solve(1.0, 0.2, 80.0).N, rel=1e-12)
+
+
+def test_lookup_bad_input_and_broadcasting(tables) -> None:
+    with pytest.raises(ValueError, match="`R` must be finite and > 0"):
+        tables.lookup(1.0, -0.2, 10.0)
+    with pytest.raises(ValueError, match="shapes do not broadcast"):
+        tables.lookup(np.ones(3), np.full(2, 0.2), 10.0)
+    res = tables.lookup(np.array([[1.0], [1.5]]), np.array([0.15, 0.2, 0.25]), 10.0, k=0.25)
+    assert res.N.shape == (2, 3)
+
+
+def test_invert_round_trip(tables) -> None:
+    inv = tables.invert(13.3, 6.0, 0.3)
+    sol = solve(inv.Q, inv.R, 13.3)
+    assert abs(sol.N - 6.0) <= 0.01
+    assert abs(sol.sigma - 0.3) <= 0.001
+    for c in inv.candidates:
+        s = solve(c.Q, c.R, 13.3)
+        assert abs(s.N - 6.0) <= 0.01
+        assert abs(s.sigma - 0.3) <= 0.001
+    assert inv.best.T1 <= 3
+    assert not inv.best.bounced
+
+
+def test_invert_extensible_and_strong_patch(tables) -> None:
+    inv = tables.invert(8.0, 8.0, 0.35, k=0.25, burst_psi=5.0)
+    sol = solve(inv.Q, inv.R, 8.0, k=0.25, burst_psi=5.0)
+    assert abs(sol.N - 8.0) <= 0.01
+    assert abs(sol.sigma - 0.35) <= 0.001
+
+
+def test_invert_unreachable_target_gives_the_achievable_range(tables) -> None:
+    with pytest.raises(ValueError, match=r"lowest N for sigma = 0\.3 is about"):
+        tables.invert(13.3, 1.0, 0.3)
+    # below the bounce line's jump no bag lands in one stroke with so small a sigma
+    with pytest.raises(ValueError, match=r"gives sigma = 0\.05 .* the achievable range is"):
+        tables.invert(13.3, 6.0, 0.05)
+
+
+def test_orifice_and_height_inversions(tables) -> None:
+    qs = tables.orifice_for(0.179, 6.0, 13.3)
+    assert qs
+    for c in qs:
+        assert solve(c.Q, 0.179, 13.3).N == pytest.approx(6.0, abs=0.01)
+    rs = tables.height_for(1.38, 6.0, 13.3)
+    assert rs
+    for c in rs:
+        assert solve(1.38, c.R, 13.3).N == pytest.approx(6.0, abs=0.01)
+
+
+def test_shortest_bag_meets_the_limits(tables) -> None:
+    c = tables.shortest_bag(13.3, 8.0, 0.3)
+    s = solve(c.Q, c.R, 13.3)
+    assert s.N <= 8.0 + 0.01
+    assert s.sigma <= 0.3 + 0.001
+    assert s.T1 <= 3.0
+    # a 5 % shorter bag meets the limits with no orifice on the table's Q axis
+    lower = solve_many(DEFAULT_GRID.axis("Q").array, 0.95 * c.R, 13.3)
+    assert not np.any((lower.N <= 8.0) & (lower.sigma <= 0.3) & (lower.T1 <= 3.0))
+
+
+def test_missing_truncated_foreign_and_old_files(tmp_path) -> None:
+    with pytest.raises(TableError, match="does not exist; rebuild it with: python -m build_tables"):
+        open_tables(tmp_path / "none.h5")
+    trunc = tmp_path / "trunc.h5"
+    trunc.write_bytes(DEFAULT_TABLE_PATH.read_bytes()[:100_000])
+    with pytest.raises(TableError, match="cannot be read"):
+        open_tables(trunc)
+    foreign = tmp_path / "foreign.h5"
+    with h5py.File(foreign, "w") as f:
+        f["x"] = np.arange(3)
+    with pytest.raises(TableError, match="not an airbag_tables table"):
+        open_tables(foreign)
+    old = tmp_path / "old.h5"
+    shutil.copy(DEFAULT_TABLE_PATH, old)
+    with h5py.File(old, "r+") as f:
+        f.attrs["schema_version"] = 0
+    with pytest.raises(TableError, match="schema version 0"):
+        open_tables(old)
+
+
+def test_axes_order_is_the_grid_order(tables) -> None:
+    assert tuple(tables.dataset.N.dims) == AXES
