@@ -27,7 +27,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from ._validation import broadcast_inputs, check_scalar
 from .build import DEFAULT_TABLE_PATH
@@ -150,8 +150,8 @@ def _accumulate(values, ok, first, cnt, w, acc):
 
 
 @njit(cache=True)
-def _interp(values, ok, nodes0, nodes1, nodes2, nodes3, nodes4, U, out, source):
-    """Interpolate packed ``values[..., q]`` at transformed points ``U`` (n, 5).
+def _interp_range(values, ok, nodes0, nodes1, nodes2, nodes3, nodes4, U, out, source, p0, p1):
+    """Interpolate packed ``values[..., q]`` at transformed points ``U[p0:p1]``.
 
     Per point: the centred 4-point stencil on every axis; if it touches an unusable
     cell, each axis takes the first 4-point stencil (centred, shifted up, shifted down)
@@ -166,7 +166,7 @@ def _interp(values, ok, nodes0, nodes1, nodes2, nodes3, nodes4, U, out, source):
     corner = np.zeros(5, dtype=np.int64)
     acc = np.zeros(nq)
     nodes = (nodes0, nodes1, nodes2, nodes3, nodes4)
-    for p in range(U.shape[0]):
+    for p in range(p0, p1):
         for ax in range(5):
             nd = nodes[ax]
             n = nd.shape[0]
@@ -217,6 +217,38 @@ def _interp(values, ok, nodes0, nodes1, nodes2, nodes3, nodes4, U, out, source):
             for q in range(nq):
                 out[p, q] = np.nan
             source[p] = 3
+
+
+#: Points per thread chunk of a parallel lookup; below two chunks one thread is used.
+_CHUNK = 4096
+
+
+@njit(cache=True, parallel=True)
+def _interp_parallel(values, ok, nodes0, nodes1, nodes2, nodes3, nodes4, U, out, source):
+    n = U.shape[0]
+    n_chunks = (n + _CHUNK - 1) // _CHUNK
+    for c in prange(n_chunks):
+        _interp_range(
+            values,
+            ok,
+            nodes0,
+            nodes1,
+            nodes2,
+            nodes3,
+            nodes4,
+            U,
+            out,
+            source,
+            c * _CHUNK,
+            min(n, (c + 1) * _CHUNK),
+        )
+
+
+def _interp(values, ok, nodes, U, out, source) -> None:
+    if U.shape[0] >= 2 * _CHUNK:
+        _interp_parallel(values, ok, *nodes, U, out, source)
+    else:
+        _interp_range(values, ok, *nodes, U, out, source, 0, U.shape[0])
 
 
 @dataclass(frozen=True)
@@ -421,6 +453,10 @@ class Tables:
         >>> round(float(r.N), 1), round(float(r.sigma), 2), Source(int(r.source)).name
         (7.5, 0.24, 'LINEAR')
         """
+        if not direct and all(isinstance(x, (int, float)) for x in (Q, R, S, k, burst_psi)):
+            fast = self._lookup_scalar(Q, R, S, k, burst_psi)
+            if fast is not None:
+                return fast
         arrays = broadcast_inputs(
             {"Q": Q, "R": R, "S": S, "k": k, "burst_psi": burst_psi}, domains=DOMAIN
         )
@@ -441,7 +477,7 @@ class Tables:
                 U[:, j] = _transform(self.grid, name, np.clip(flat[name][idx], lo, hi))
             o = np.empty((idx.size, len(LOOKUP_VARS)))
             s = np.empty(idx.size, dtype=np.int8)
-            _interp(self._values, self._ok, *self._nodes, U, o, s)
+            _interp(self._values, self._ok, self._nodes, U, o, s)
             o = _from_smooth(o)
             s[s == Source.INVALID] = Source.BOUNCES
             out[idx] = o
@@ -457,6 +493,28 @@ class Tables:
         return Lookup(
             *(out[:, j].reshape(shape) for j in range(len(LOOKUP_VARS))),
             source=source.reshape(shape),
+        )
+
+    def _lookup_scalar(self, *values: float) -> Lookup | None:
+        """One point from Python floats, without array overhead; None to take the long way."""
+        U = np.empty((1, 5))
+        for j, (a, x) in enumerate(zip(self.grid.axes, values, strict=True)):
+            low, low_open = DOMAIN[a.name]
+            x = float(x)
+            if not (math.isfinite(x) and (x > low if low_open else x >= low)):
+                return None  # the array path raises the standard message
+            lo, hi = a.values[0], a.values[-1]
+            if not (lo <= x <= hi):
+                return None
+            U[0, j] = math.log(x) if a.scale == "log" else x
+        o = np.empty((1, len(LOOKUP_VARS)))
+        src = np.empty(1, dtype=np.int8)
+        _interp_range(self._values, self._ok, *self._nodes, U, o, src, 0, 1)
+        o = _from_smooth(o)
+        if src[0] == Source.INVALID:
+            src[0] = Source.BOUNCES
+        return Lookup(
+            *(np.asarray(o[0, j]) for j in range(len(LOOKUP_VARS))), source=np.asarray(src[0])
         )
 
     # --- inversions -------------------------------------------------------------
