@@ -29,8 +29,9 @@ import numpy as np
 from ._version import __version__
 from .constants import REFERENCE
 from .grid import AXES, DEFAULT_GRID, Grid
+from .model import burst_pressure_ratio
 from .schema import SCHEMA_VERSION, variable_attrs
-from .solver import ATOL, MAX_STEPS, RTOL, T_MAX, Status, solve_many
+from .solver import ATOL, MAX_STEPS, RTOL, T_MAX, Status, bounce_line, solve_many
 
 #: Cells per joblib task: about a second of work, so scheduling overhead stays small.
 BLOCK_CELLS: int = 4096
@@ -38,6 +39,15 @@ BLOCK_CELLS: int = 4096
 DEFAULT_TABLE_PATH: Path = Path(__file__).resolve().parent.parent / "data" / "airbag_tables.h5"
 
 FLOAT_VARS: tuple[str, ...] = ("N", "sigma", "T1", "P1", "residual_energy")
+#: The lookup table on the landed side of the bounce line, over (xi, R, S, k, burst_psi).
+LANDED_VARS: tuple[str, ...] = ("N_landed", "sigma_landed", "T1_landed", "residual_energy_landed")
+#: Lines (R, S, k, burst_psi) per task of the bounce-line and lookup-table phase.
+BLOCK_LINES: int = 128
+#: The bounce line is searched down to this fraction of the table's smallest Q. It is 1:
+#: below the table's range a heavily loaded bag with a very small orifice bottoms out
+#: (the load lands in one stroke on an almost sealed spring), so the landed set along Q
+#: is no longer one interval there.
+Q_BOUNCE_SEARCH_FACTOR: float = 1.0
 INT_VARS: tuple[str, ...] = ("status", "bounces", "lifted")
 _INT_DTYPES = {"status": np.int8, "bounces": np.int16, "lifted": np.int8}
 
@@ -144,17 +154,70 @@ def solve_block(
     return block, arrays
 
 
-def _save_block(folder: Path, block: int, arrays: dict[str, np.ndarray]) -> None:
-    final = folder / f"block_{block:06d}.npz"
+def solve_lines(grid: Grid, block: int) -> tuple[int, dict[str, np.ndarray]]:
+    """Bounce line and landed-side lookup cells of one block of (R, S, k, burst) lines.
+
+    Parameters
+    ----------
+    grid : Grid
+        The table grid.
+    block : int
+        Block number: lines ``block * BLOCK_LINES`` up to the next block, in C order.
+
+    Returns
+    -------
+    tuple
+        ``(block, arrays)``: ``Q_bounce`` per line and the ``*_landed`` values and
+        ``status_landed`` per line and xi node (flattened, line-major).
+    """
+    start = block * BLOCK_LINES
+    stop = min(start + BLOCK_LINES, grid.n_lines)
+    pts = grid.line_points(start, stop)
+    q_axis = grid.axis("Q")
+    q_high = q_axis.values[-1]
+    q_low = q_axis.values[0] * Q_BOUNCE_SEARCH_FACTOR
+    qb = np.empty(stop - start)
+    bounce_line(
+        pts["R"],
+        pts["S"],
+        pts["k"],
+        burst_pressure_ratio(pts["burst_psi"]),
+        q_low,
+        q_high,
+        RTOL,
+        ATOL,
+        qb,
+    )
+    xi = np.asarray(grid.xi)
+    ok = np.isfinite(qb)
+    lq = np.log(np.where(ok, qb, q_high))
+    Q = np.exp(lq[:, None] + xi[None, :] * (np.log(q_high) - lq[:, None]))
+    sol = solve_many(Q, *(pts[a][:, None] for a in AXES[1:]))
+    arrays: dict[str, np.ndarray] = {"Q_bounce": qb}
+    for name in LANDED_VARS:
+        v = getattr(sol, name.removesuffix("_landed"))
+        arrays[name] = np.where(ok[:, None], v, np.nan).astype(np.float32).ravel()
+    arrays["status_landed"] = np.where(ok[:, None], sol.status, -1).astype(np.int8).ravel()
+    return block, arrays
+
+
+def _run_task(grid: Grid, kind: str, block: int, block_cells: int):
+    if kind == "cells":
+        return kind, *solve_block(grid, block, block_cells)
+    return kind, *solve_lines(grid, block)
+
+
+def _save_block(folder: Path, kind: str, block: int, arrays: dict[str, np.ndarray]) -> None:
+    final = folder / f"{kind}_{block:06d}.npz"
     fd, tmp = tempfile.mkstemp(dir=folder, suffix=".tmp")
     with os.fdopen(fd, "wb") as fh:
         np.savez(fh, **arrays)
     os.replace(tmp, final)
 
 
-def _load_blocks(folder: Path, n_blocks: int) -> dict[int, dict[str, np.ndarray]]:
+def _load_blocks(folder: Path, kind: str, n_blocks: int) -> dict[int, dict[str, np.ndarray]]:
     done = {}
-    for path in folder.glob("block_*.npz"):
+    for path in folder.glob(f"{kind}_*.npz"):
         block = int(path.stem.split("_")[1])
         if block < n_blocks:
             try:
@@ -217,6 +280,22 @@ def to_dataset(grid: Grid, arrays: dict[str, np.ndarray]) -> Any:
             attrs["flag_values"] = np.array([s.value for s in Status], dtype=np.int8)
             attrs["flag_meanings"] = " ".join(s.name.lower() for s in Status)
         data[name] = (AXES, arrays[name].reshape(grid.shape), attrs)
+    line_dims = AXES[1:]
+    landed_dims = ("xi", *line_dims)
+    coords["xi"] = ("xi", np.asarray(grid.xi), variable_attrs("xi"))
+    data["Q_bounce"] = (
+        line_dims,
+        arrays["Q_bounce"].reshape(grid.line_shape),
+        variable_attrs("Q_bounce"),
+    )
+    n_xi = len(grid.xi)
+    for name in (*LANDED_VARS, "status_landed"):
+        cube = arrays[name].reshape(grid.n_lines, n_xi).T.reshape(n_xi, *grid.line_shape)
+        attrs = variable_attrs(name)
+        if name == "status_landed":
+            attrs["flag_values"] = np.array([-1, *(s.value for s in Status)], dtype=np.int8)
+            attrs["flag_meanings"] = "no_landing " + " ".join(s.name.lower() for s in Status)
+        data[name] = (landed_dims, cube, attrs)
     ds = xr.Dataset(data, coords=coords)
     ds.attrs.update(
         {
@@ -240,10 +319,12 @@ def to_dataset(grid: Grid, arrays: dict[str, np.ndarray]) -> Any:
 def _encoding(grid: Grid) -> dict[str, dict[str, Any]]:
     q, r, s, _, _ = grid.shape
     chunks = (q, r, s, 1, 1)
-    return {
-        name: {"compression": "gzip", "compression_opts": 4, "shuffle": True, "chunksizes": chunks}
-        for name in FLOAT_VARS + INT_VARS
-    }
+    gz = {"compression": "gzip", "compression_opts": 4, "shuffle": True}
+    enc = {name: {**gz, "chunksizes": chunks} for name in FLOAT_VARS + INT_VARS}
+    enc["Q_bounce"] = {**gz, "chunksizes": (r, s, 1, 1)}
+    for name in (*LANDED_VARS, "status_landed"):
+        enc[name] = {**gz, "chunksizes": (len(grid.xi), r, s, 1, 1)}
+    return enc
 
 
 def write_table(ds: Any, path: Path) -> None:
@@ -407,10 +488,19 @@ def build(
     if force and folder.exists():
         shutil.rmtree(folder)
     folder.mkdir(exist_ok=True)
-    done = _load_blocks(folder, n_blocks)
-    todo = [b for b in range(n_blocks) if b not in done]
-    resumed = len(done)
+    n_line_blocks = -(-grid.n_lines // BLOCK_LINES)
+    done = {
+        "cells": _load_blocks(folder, "cells", n_blocks),
+        "lines": _load_blocks(folder, "lines", n_line_blocks),
+    }
+    todo = [("cells", b) for b in range(n_blocks) if b not in done["cells"]]
+    todo += [("lines", b) for b in range(n_line_blocks) if b not in done["lines"]]
+    resumed = len(done["cells"]) + len(done["lines"])
     solved_now = 0
+    n_xi = len(grid.xi)
+
+    def cells_of(kind: str, arrays: dict[str, np.ndarray]) -> int:
+        return len(arrays["status"]) if kind == "cells" else len(arrays["status_landed"])
 
     cluster = client = None
     if backend == "dask" and todo:
@@ -425,8 +515,8 @@ def build(
             client = Client(scheduler)
     try:
         bar = tqdm(
-            total=grid.size,
-            initial=sum(len(a["status"]) for a in done.values()),
+            total=grid.size + grid.n_lines * n_xi,
+            initial=sum(cells_of(kind, a) for kind in done for a in done[kind].values()),
             unit="cell",
             unit_scale=True,
             desc="solving",
@@ -444,13 +534,13 @@ def build(
                         batch_size=1,
                         pre_dispatch="2*n_jobs" if backend != "dask" else "all",
                     )
-                    for block, arrays in runner(
-                        delayed(solve_block)(grid, b, block_cells) for b in todo
+                    for kind, block, arrays in runner(
+                        delayed(_run_task)(grid, kind, b, block_cells) for kind, b in todo
                     ):
-                        _save_block(folder, block, arrays)
-                        done[block] = arrays
-                        bar.update(len(arrays["status"]))
-                        solved_now += len(arrays["status"])
+                        _save_block(folder, kind, block, arrays)
+                        done[kind][block] = arrays
+                        bar.update(cells_of(kind, arrays))
+                        solved_now += cells_of(kind, arrays)
     finally:
         if client is not None:
             client.close()
@@ -458,16 +548,18 @@ def build(
             cluster.close()
 
     arrays = {
-        name: np.concatenate([done[b][name] for b in range(n_blocks)])
+        name: np.concatenate([done["cells"][b][name] for b in range(n_blocks)])
         for name in FLOAT_VARS + INT_VARS
     }
+    for name in ("Q_bounce", *LANDED_VARS, "status_landed"):
+        arrays[name] = np.concatenate([done["lines"][b][name] for b in range(n_line_blocks)])
     ds = to_dataset(grid, arrays)
     write_table(ds, out)
     shutil.rmtree(folder, ignore_errors=True)
     counts = {s.name: int(np.count_nonzero(arrays["status"] == s)) for s in Status}
     return BuildSummary(
         out,
-        grid.size,
+        grid.size + grid.n_lines * n_xi,
         solved_now,
         time.perf_counter() - t0,
         counts,

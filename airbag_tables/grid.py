@@ -17,6 +17,10 @@ range::
     [k]
     values = [0.0, 0.25]
 
+    [xi]                # the lookup table's landed-side orifice coordinate
+    num = 37
+    power = 2.0         # nodes (j / (num - 1))^power, clustered at the bounce line
+
 Axes left out of the file take the default grid's values.
 """
 
@@ -54,6 +58,8 @@ DEFAULT_SPEC: dict[str, dict[str, Any]] = {
     "S": {"start": 1.5, "stop": 40.0, "num": 25, "scale": "log"},
     "k": {"start": 0.0, "stop": 0.5, "num": 5, "scale": "linear"},
     "burst_psi": {"start": 0.0, "stop": 10.0, "num": 7, "scale": "linear"},
+    # lookup table: nodes xi = (j / (num - 1))^power, clustered at the bounce line
+    "xi": {"num": 37, "power": 2.0},
 }
 
 #: A small grid over the same ranges, for quick runs and tests.
@@ -63,6 +69,7 @@ QUICK_SPEC: dict[str, dict[str, Any]] = {
     "S": {"start": 1.5, "stop": 40.0, "num": 5, "scale": "log"},
     "k": {"start": 0.0, "stop": 0.5, "num": 2, "scale": "linear"},
     "burst_psi": {"start": 0.0, "stop": 10.0, "num": 2, "scale": "linear"},
+    "xi": {"num": 9, "power": 2.0},
 }
 
 
@@ -153,17 +160,44 @@ def _axis_from_spec(name: str, spec: Any) -> Axis:
     return Axis(name, tuple(float(v) for v in values), scale)
 
 
+def _xi_from_spec(spec: Any) -> tuple[float, ...]:
+    where = "grid axis 'xi'"
+    if not isinstance(spec, dict):
+        msg = f"{where}: expected a table with `values` or `num` (and `power`), got {spec!r}"
+        raise ValueError(msg)
+    if "values" in spec:
+        xi = np.asarray(spec["values"], dtype=np.float64)
+    else:
+        num, power = spec.get("num"), float(spec.get("power", 1.0))
+        if isinstance(num, bool) or not isinstance(num, int) or num < 2:
+            msg = f"{where}: `num` must be an integer >= 2, got {num!r}"
+            raise ValueError(msg)
+        if not power > 0:
+            msg = f"{where}: `power` must be > 0, got {power!r}"
+            raise ValueError(msg)
+        xi = np.round(np.linspace(0.0, 1.0, num) ** power, 12)
+    if xi.ndim != 1 or xi.size < 2 or xi[0] != 0.0 or xi[-1] != 1.0 or np.any(np.diff(xi) <= 0):
+        msg = f"{where}: values must increase strictly from 0 to 1, got {xi.tolist()}"
+        raise ValueError(msg)
+    return tuple(float(v) for v in xi)
+
+
 @dataclass(frozen=True)
 class Grid:
-    """The five axes of a chart database.
+    """The five axes of a chart database, and the landed-side axis of its lookup table.
 
     Attributes
     ----------
     axes : tuple of Axis
         In the order of :data:`AXES`.
+    xi : tuple of float
+        Nodes in ``[0, 1]`` of the lookup table's orifice coordinate
+        ``xi = log(Q / Q_b) / log(Q_max / Q_b)``, ``Q_b`` the bounce line on each
+        (R, S, k, burst) line: ``xi = 0`` is the bounce line, 1 the table's largest Q.
     """
 
     axes: tuple[Axis, ...]
+    xi: tuple[float, ...] = ()
 
     @classmethod
     def from_spec(cls, spec: dict[str, Any], base: dict[str, Any] | None = None) -> Grid:
@@ -186,13 +220,14 @@ class Grid:
             For an unknown axis, an empty, unsorted or duplicate-valued axis, or values
             outside the model's domain.
         """
-        unknown = set(spec) - set(AXES)
+        unknown = set(spec) - {*AXES, "xi"}
         if unknown:
-            msg = f"unknown grid axes {sorted(unknown)}; the axes are {list(AXES)}"
+            msg = f"unknown grid axes {sorted(unknown)}; the axes are {[*AXES, 'xi']}"
             raise ValueError(msg)
         merged = dict(DEFAULT_SPEC if base is None else base)
         merged.update(spec)
-        return cls(tuple(_axis_from_spec(name, merged[name]) for name in AXES))
+        axes = tuple(_axis_from_spec(name, merged[name]) for name in AXES)
+        return cls(axes, _xi_from_spec(merged.get("xi", DEFAULT_SPEC["xi"])))
 
     @classmethod
     def from_toml(cls, path: str | Path) -> Grid:
@@ -234,16 +269,31 @@ class Grid:
 
     def to_json(self) -> str:
         """Canonical JSON of the explicit axis values and scales."""
-        return json.dumps(
-            {a.name: {"values": list(a.values), "scale": a.scale} for a in self.axes},
-            sort_keys=True,
-            separators=(",", ":"),
-        )
+        spec: dict[str, Any] = {
+            a.name: {"values": list(a.values), "scale": a.scale} for a in self.axes
+        }
+        spec["xi"] = {"values": list(self.xi)}
+        return json.dumps(spec, sort_keys=True, separators=(",", ":"))
 
     @property
     def digest(self) -> str:
         """SHA-256 of :meth:`to_json`: two grids are equal when their digests are."""
         return hashlib.sha256(self.to_json().encode()).hexdigest()
+
+    @property
+    def line_shape(self) -> tuple[int, ...]:
+        """Shape of the (R, S, k, burst_psi) lines along Q."""
+        return self.shape[1:]
+
+    @property
+    def n_lines(self) -> int:
+        """Number of (R, S, k, burst_psi) lines along Q."""
+        return int(np.prod(self.line_shape))
+
+    def line_points(self, start: int, stop: int) -> dict[str, np.ndarray]:
+        """R, S, k, burst_psi of the lines ``start:stop`` in C order."""
+        idx = np.unravel_index(np.arange(start, stop), self.line_shape)
+        return {a.name: a.array[i] for a, i in zip(self.axes[1:], idx, strict=True)}
 
     def cell_points(self, start: int, stop: int) -> dict[str, np.ndarray]:
         """Parameter values of the cells ``start:stop`` in C (row-major) order.

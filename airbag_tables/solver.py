@@ -226,11 +226,15 @@ def _record(hist, n, t, s, cap):
 
 
 @njit(cache=True)
-def integrate(Q, R, S, k, P_burst, rtol, atol, t_max, max_steps, record, hist, res):
+def integrate(
+    Q, R, S, k, P_burst, rtol, atol, t_max, max_steps, record, hist, res, stop_at_rest=False
+):
     """Integrate one landing; see the module docstring.
 
     Writes the results into ``res`` (indices ``_N`` ... ``_ERES1``; NaN where undefined)
-    and returns ``(status, n_hist)``.
+    and returns ``(status, n_hist)``. With ``stop_at_rest`` the integration stops at the
+    first rebound with status 1 (or 5 when sealed): enough to tell whether the load
+    lands in one stroke.
     """
     s = np.array([1.0, 1.0, -1.0])
     s_new = np.empty(3)
@@ -468,7 +472,7 @@ def integrate(Q, R, S, k, P_burst, rtol, atol, t_max, max_steps, record, hist, r
                     first_done = True
                 # A sealed bag is conservative: every later compression is the same,
                 # so the burst pressure is never reached and the load never lands.
-                sealed_rebound = Qe == 0.0
+                sealed_rebound = Qe == 0.0 or stop_at_rest
         t = t_new
         for i in range(3):
             s[i] = s_new[i]
@@ -476,7 +480,7 @@ def integrate(Q, R, S, k, P_burst, rtol, atol, t_max, max_steps, record, hist, r
             n_hist = _record(hist, n_hist, t, s, cap)
         if sealed_rebound:
             _counters(res, N, bounces, T_peak, n_steps, n_fev)
-            return 5, n_hist
+            return (5 if Qe == 0.0 else 1), n_hist
         if kind == _EV_GROUND:
             _counters(res, N, bounces, T_peak, n_steps, n_fev)
             res[_SIGMA] = -s[2]
@@ -532,6 +536,42 @@ def _integrate_batch(Q, R, S, k, P_burst, rtol, atol, t_max, max_steps, out_f, o
         out_i[1, j] = int(res[_BOUNCES])
         out_i[2, j] = 1 if res[_LIFTED] == 1.0 else 0
         out_i[3, j] = int(res[_NSTEPS])
+
+
+@njit(cache=True)
+def lands_in_one_stroke(Q, R, S, k, P_burst, rtol, atol):
+    """True when the load reaches the ground without first coming to rest."""
+    dummy = np.empty((1, 4))
+    res = np.empty(N_RESULTS)
+    st, _ = integrate(Q, R, S, k, P_burst, rtol, atol, T_MAX, MAX_STEPS, False, dummy, res, True)
+    return st == 0
+
+
+@njit(cache=True)
+def bounce_line(R, S, k, P_burst, q_low, q_high, rtol, atol, out):
+    """Orifice parameter of the bounce line on each (R, S, k, burst) line.
+
+    Loads with a smaller orifice come to rest and rebound before landing; with a larger
+    one they land in one stroke (checked on every table line). ``out[j]`` is the
+    smallest Q in ``[q_low, q_high]`` that lands in one stroke, to a relative 1e-9, by
+    bisection in log Q: ``q_low`` when even that lands, NaN when ``q_high`` does not.
+    """
+    lo_l, hi_l = np.log(q_low), np.log(q_high)
+    for j in range(R.shape[0]):
+        if not lands_in_one_stroke(q_high, R[j], S[j], k[j], P_burst[j], rtol, atol):
+            out[j] = np.nan
+            continue
+        if lands_in_one_stroke(q_low, R[j], S[j], k[j], P_burst[j], rtol, atol):
+            out[j] = q_low
+            continue
+        a, b = lo_l, hi_l
+        while b - a > 1e-9:
+            m = 0.5 * (a + b)
+            if lands_in_one_stroke(np.exp(m), R[j], S[j], k[j], P_burst[j], rtol, atol):
+                b = m
+            else:
+                a = m
+        out[j] = np.exp(b)
 
 
 def _rejit(dispatcher: Any, bindings: dict[str, Any]) -> Any:

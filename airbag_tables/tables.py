@@ -3,16 +3,24 @@
 :func:`open_tables` reads a table built by ``python -m build_tables`` (the shipped
 ``data/airbag_tables.h5`` by default) into memory. :meth:`Tables.lookup` interpolates
 N, sigma, T1 and residual energy at any (Q, R, S, k, burst_psi) inside the grid, across
-every axis (S included), with 4-point (cubic Lagrange) interpolation along each axis in
-the axis's own coordinate (log Q, log R, log S, linear k and burst).
+every axis (S included).
 
-Bounces are not smeared into their neighbours: only cells where the load landed in one
-stroke take part. A query whose 4x4x4x4x4 neighbourhood touches a cell that bounced,
-never landed or whose patch never burst falls back to multilinear interpolation on its
-2x2x2x2x2 corners when those all landed in one stroke (``Source.LINEAR``), and is
-flagged ``Source.BOUNCES`` (NaN) otherwise; ``direct=True`` solves such queries instead.
 The bounce line is a true discontinuity: a load that nearly stops above the ground and
-re-accelerates lands at a finite sigma on one side and rebounds on the other.
+re-accelerates lands at sigma of about 0.15-0.2 on one side of it and comes to rest and
+rebounds on the other, and the useful bags lie right against it. So the lookup does not
+interpolate across it. The build finds, on every (R, S, k, burst) line of the grid, the
+orifice parameter ``Q_bounce`` of the line (the smallest Q that lands in one stroke;
+smaller orifices rebound, checked on every line of the default grid), and tabulates the
+landed side on its own grid ``xi = log(Q/Q_bounce) / log(Q_max/Q_bounce)`` in [0, 1]
+(nodes clustered at the line). A query interpolates ``log Q_bounce`` at its (R, S, k,
+burst), which places it on the landed side (``xi >= 0``: values interpolated) or beyond
+the line (``Source.BOUNCES``: NaN, or solved directly with ``direct=True``). Lines with
+no landing at all (a patch that never bursts) are NaN and flag their neighbourhood.
+
+Interpolation is 4-point (cubic Lagrange) along each axis in the axis's own coordinate
+(xi, log R, log S, linear k and burst), of log(N + 1), sigma, log(T1) and residual
+energy; a stencil that touches an unusable cell shifts along that axis or falls back to
+2 points (``Source.LINEAR``).
 
 :meth:`Tables.invert` and the other inversions find the orifice and height parameters
 that meet design targets: first on the table, then polished by direct solves.
@@ -366,15 +374,26 @@ class Tables:
         self.dataset = dataset
         self.path = path
         self.grid = Grid.from_json(dataset.attrs["grid_spec"])
+        line_nodes = [
+            np.ascontiguousarray(_transform(self.grid, a.name, a.array)) for a in self.grid.axes[1:]
+        ]
+        # stage 1: log Q of the bounce line over (R, S, k, burst), a dummy first axis
+        lqb = np.log(dataset["Q_bounce"].values.astype(np.float64))
+        self._qb_values = np.ascontiguousarray(lqb[None, ..., None])
+        self._qb_ok = np.ascontiguousarray(np.isfinite(self._qb_values[..., 0]))
+        self._qb_nodes = [np.zeros(1), *line_nodes]
+        # stage 2: the landed side over (xi, R, S, k, burst)
         self._values = np.ascontiguousarray(
             _to_smooth(
-                np.stack([dataset[v].values.astype(np.float64) for v in LOOKUP_VARS], axis=-1)
+                np.stack(
+                    [dataset[f"{v}_landed"].values.astype(np.float64) for v in LOOKUP_VARS],
+                    axis=-1,
+                )
             )
         )
-        self._ok = np.ascontiguousarray(dataset["status"].values == Status.LANDED)
-        self._nodes = [
-            np.ascontiguousarray(_transform(self.grid, a.name, a.array)) for a in self.grid.axes
-        ]
+        self._ok = np.ascontiguousarray(dataset["status_landed"].values == Status.LANDED)
+        self._nodes = [np.asarray(self.grid.xi, dtype=np.float64), *line_nodes]
+        self._log_q_max = math.log(self.grid.axis("Q").values[-1])
 
     def __repr__(self) -> str:
         ranges = ", ".join(f"{a.name} {a.values[0]:g}..{a.values[-1]:g}" for a in self.grid.axes)
@@ -450,8 +469,8 @@ class Tables:
 
         >>> t = open_tables()
         >>> r = t.lookup(1.38, 0.179, 22.2)
-        >>> round(float(r.N), 1), round(float(r.sigma), 2), Source(int(r.source)).name
-        (7.5, 0.24, 'LINEAR')
+        >>> round(float(r.N), 3), round(float(r.sigma), 4), Source(int(r.source)).name
+        (7.513, 0.2333, 'CUBIC')
         """
         if not direct and all(isinstance(x, (int, float)) for x in (Q, R, S, k, burst_psi)):
             fast = self._lookup_scalar(Q, R, S, k, burst_psi)
@@ -475,11 +494,7 @@ class Tables:
             for j, name in enumerate(AXES):
                 lo, hi = self.range(name)
                 U[:, j] = _transform(self.grid, name, np.clip(flat[name][idx], lo, hi))
-            o = np.empty((idx.size, len(LOOKUP_VARS)))
-            s = np.empty(idx.size, dtype=np.int8)
-            _interp(self._values, self._ok, self._nodes, U, o, s)
-            o = _from_smooth(o)
-            s[s == Source.INVALID] = Source.BOUNCES
+            o, s = self._interpolate(U, parallel=True)
             out[idx] = o
             source[idx] = s
         if direct:
@@ -495,6 +510,34 @@ class Tables:
             source=source.reshape(shape),
         )
 
+    def _interpolate(self, U: np.ndarray, parallel: bool) -> tuple[np.ndarray, np.ndarray]:
+        """Both stages at transformed points ``U`` (n, 5), ``U[:, 0] = log Q``."""
+        n = U.shape[0]
+        run = (
+            _interp
+            if parallel
+            else (
+                lambda v, ok, nodes, u, o, s: _interp_range(v, ok, *nodes, u, o, s, 0, u.shape[0])
+            )
+        )
+        V = U.copy()
+        V[:, 0] = 0.0
+        lqb = np.empty((n, 1))
+        s1 = np.empty(n, dtype=np.int8)
+        run(self._qb_values, self._qb_ok, self._qb_nodes, V, lqb, s1)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            xi = (U[:, 0] - lqb[:, 0]) / (self._log_q_max - lqb[:, 0])
+        beyond = ~(xi >= 0.0) | (s1 == Source.INVALID)  # NaN: no landing on the line
+        V[:, 0] = np.clip(np.where(beyond, 0.0, xi), 0.0, 1.0)
+        o = np.empty((n, len(LOOKUP_VARS)))
+        s2 = np.empty(n, dtype=np.int8)
+        run(self._values, self._ok, self._nodes, V, o, s2)
+        o = _from_smooth(o)
+        s = np.maximum(s1, s2)
+        s[beyond] = Source.BOUNCES
+        o[beyond] = np.nan
+        return o, s
+
     def _lookup_scalar(self, *values: float) -> Lookup | None:
         """One point from Python floats, without array overhead; None to take the long way."""
         U = np.empty((1, 5))
@@ -507,12 +550,7 @@ class Tables:
             if not (lo <= x <= hi):
                 return None
             U[0, j] = math.log(x) if a.scale == "log" else x
-        o = np.empty((1, len(LOOKUP_VARS)))
-        src = np.empty(1, dtype=np.int8)
-        _interp_range(self._values, self._ok, *self._nodes, U, o, src, 0, 1)
-        o = _from_smooth(o)
-        if src[0] == Source.INVALID:
-            src[0] = Source.BOUNCES
+        o, src = self._interpolate(U, parallel=False)
         return Lookup(
             *(np.asarray(o[0, j]) for j in range(len(LOOKUP_VARS))), source=np.asarray(src[0])
         )

@@ -93,6 +93,31 @@ def test_file_is_self_describing_and_matches_direct_solves(small_table: Path) ->
             )
         np.testing.assert_array_equal(ds.status.values.ravel(), ref.status)
         np.testing.assert_array_equal(ds.bounces.values.ravel(), ref.bounces)
+        # the bounce line: just above Q_bounce the load lands in one stroke, just below
+        # it comes to rest first (an independent check of the build's bisection)
+        qb = ds.Q_bounce.values
+        assert ds.Q_bounce.dims == AXES[1:]
+        lines = np.argwhere(np.isfinite(qb) & (qb > grid.axis("Q").values[0]))
+        assert len(lines) >= 5
+        for line in lines[:: max(1, len(lines) // 8)]:
+            R, S, k, b = (grid.axes[j + 1].values[i] for j, i in enumerate(line))
+            q = qb[tuple(line)]
+            above = solve_many(q * (1 + 1e-6), R, S, k, b)
+            below = solve_many(q * (1 - 1e-6), R, S, k, b)
+            assert above.status == Status.LANDED
+            assert below.status != Status.LANDED
+        # landed-side cells are solves at Q = Q_b (Q_max / Q_b)^xi
+        xi = ds.xi.values
+        for line in lines[:3]:
+            R, S, k, b = (grid.axes[j + 1].values[i] for j, i in enumerate(line))
+            q = qb[tuple(line)]
+            Q = q * (grid.axis("Q").values[-1] / q) ** xi
+            sol = solve_many(Q, R, S, k, b)
+            sel = (slice(None), *line)
+            np.testing.assert_array_equal(ds.N_landed.values[sel], sol.N.astype(np.float32))
+            np.testing.assert_array_equal(ds.status_landed.values[sel], sol.status)
+        for name in ("N_landed", "sigma_landed", "T1_landed", "residual_energy_landed", "xi"):
+            assert ds[name].attrs["units"]
     with h5py.File(small_table, "r") as f:  # plain h5py reads it too
         assert f["N"].shape == grid.shape
         assert f["N"].compression == "gzip"
@@ -146,7 +171,7 @@ def test_killed_build_resumes_to_the_same_table_and_never_damages_the_old(tmp_pa
     deadline = time.time() + 120
     blocks = []
     while time.time() < deadline and proc.poll() is None:
-        blocks = list(tmp_path.glob(".build-t.h5-*/block_*.npz"))
+        blocks = list(tmp_path.glob(".build-t.h5-*/cells_*.npz"))
         if len(blocks) >= 5:
             break
         time.sleep(0.05)
@@ -155,7 +180,7 @@ def test_killed_build_resumes_to_the_same_table_and_never_damages_the_old(tmp_pa
     proc.wait()
     assert _sha(out) == old, "a killed build changed the existing table"
     assert not list(tmp_path.glob(".t.h5.*.partial")), "a killed build left a partial file"
-    done_before = len(list(tmp_path.glob(".build-t.h5-*/block_*.npz")))
+    done_before = len(list(tmp_path.glob(".build-t.h5-*/cells_*.npz")))
     assert done_before >= 5
     proc = _cli(*args, cwd=tmp_path)
     stdout, stderr = proc.communicate(timeout=300)

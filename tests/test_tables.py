@@ -9,7 +9,7 @@ import h5py
 import numpy as np
 import pytest
 
-from airbag_tables import Source, Status, TableError, open_tables, solve, solve_many
+from airbag_tables import Source, TableError, open_tables, solve, solve_many
 from airbag_tables.build import DEFAULT_TABLE_PATH
 from airbag_tables.grid import AXES, DEFAULT_GRID
 from airbag_tables.schema import SCHEMA_VERSION
@@ -40,34 +40,47 @@ def test_shipped_table_equals_fresh_solves(tables) -> None:
         np.testing.assert_array_equal(ds[name].values[idx], getattr(sol, name).astype(np.float32))
 
 
-def test_lookup_reproduces_grid_nodes(tables) -> None:
+def test_lookup_reproduces_the_landed_table_nodes(tables) -> None:
+    # at a node of the landed-side table, Q = Q_b (Q_max / Q_b)^xi, the lookup returns
+    # the stored cell (up to float32 storage and the log transform)
     ds = tables.dataset
-    landed = np.argwhere(ds.status.values == Status.LANDED)[::5000]
-    pts = [DEFAULT_GRID.axes[j].array[landed[:, j]] for j in range(5)]
-    res = tables.lookup(*pts)
-    ok = res.valid
-    assert ok.mean() > 0.5
-    for name in ("N", "sigma", "T1"):
-        table = ds[name].values[tuple(landed.T)]
-        np.testing.assert_allclose(getattr(res, name)[ok], table[ok], rtol=1e-5, atol=1e-6)
+    qb = ds.Q_bounce.values
+    lines = np.argwhere(np.isfinite(qb))[::997]
+    q_max = DEFAULT_GRID.axis("Q").values[-1]
+    n_valid = 0
+    for line in lines:
+        R, S, k, b = (DEFAULT_GRID.axes[j + 1].values[i] for j, i in enumerate(line))
+        q = qb[tuple(line)]
+        Q = np.minimum(q * (q_max / q) ** ds.xi.values, q_max)
+        res = tables.lookup(Q, R, S, k, b)
+        sel = (slice(None), *line)
+        ok = res.valid
+        n_valid += int(ok.sum())
+        for name in ("N", "sigma", "T1"):
+            np.testing.assert_allclose(
+                getattr(res, name)[ok], ds[f"{name}_landed"].values[sel][ok], rtol=2e-6, atol=1e-6
+            )
 
 
 def test_lookup_accuracy_against_direct_solves(tables) -> None:
     # Off-grid points whose direct solve is a useful bag (5 <= N <= 14, sigma <= 0.5,
-    # T1 <= 3). Measured on 2000 points (README): p99 errors 3.2 % in N, 0.025 in sigma,
-    # 0.052 in T1 on the 54 % that are interpolated; these bounds are that measurement
-    # with a margin, so a worse table or interpolator fails here.
+    # T1 <= 3). Measured on 2000 points (README): 95 % interpolated; medians 0.10 % in N,
+    # 0.0003 in sigma, 0.001 in T1; p99 4.1 %, 0.055, 0.067. These bounds are that
+    # measurement with a margin for the smaller sample, so a worse table or interpolator
+    # fails here (the targets are not yet met: README).
     import sys
 
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
     from lookup_accuracy import measure
 
     err = measure(tables, 300, seed=5)
-    assert err["valid"].mean() > 0.4
-    assert np.percentile(err["N"], 99) < 0.05
-    assert np.percentile(err["sigma"], 99) < 0.04
-    assert np.percentile(err["T1"], 99) < 0.08
-    assert np.median(err["N"]) < 0.006
+    assert err["valid"].mean() > 0.9
+    assert np.median(err["N"]) < 0.003
+    assert np.median(err["sigma"]) < 0.002
+    assert np.median(err["T1"]) < 0.005
+    assert np.percentile(err["N"], 99) < 0.08
+    assert np.percentile(err["sigma"], 99) < 0.1
+    assert np.percentile(err["T1"], 99) < 0.15
 
 
 def test_bounce_region_is_flagged_not_smeared(tables) -> None:
@@ -122,9 +135,10 @@ def test_invert_extensible_and_strong_patch(tables) -> None:
 def test_invert_unreachable_target_gives_the_achievable_range(tables) -> None:
     with pytest.raises(ValueError, match=r"lowest N for sigma = 0\.3 is about"):
         tables.invert(13.3, 1.0, 0.3)
-    # below the bounce line's jump no bag lands in one stroke with so small a sigma
-    with pytest.raises(ValueError, match=r"gives sigma = 0\.05 .* the achievable range is"):
+    with pytest.raises(ValueError, match=r"lowest N for sigma = 0\.05 is about"):
         tables.invert(13.3, 6.0, 0.05)
+    with pytest.raises(ValueError, match=r"gives sigma = 1\.2 .* the achievable range is"):
+        tables.invert(13.3, 6.0, 1.2)
 
 
 def test_orifice_and_height_inversions(tables) -> None:
