@@ -83,13 +83,16 @@ class Source(enum.IntEnum):
     def message(self) -> str:
         """Meaning of the code."""
         return {
-            Source.CUBIC: "interpolated (cubic) from cells that landed in one stroke",
+            Source.CUBIC: "interpolated (cubic) on the landed side of the bounce line",
             Source.LINEAR: (
-                "interpolated (linear) next to cells that bounced or never landed; lower accuracy"
+                "interpolated, linear along an axis next to cells with no landing; lower accuracy"
             ),
             Source.SOLVED: "solved directly",
-            Source.INVALID: (
-                "not available: the neighbourhood includes cells that bounced or never landed"
+            Source.INVALID: "not available",
+            Source.BOUNCES: (
+                "not available: beyond the bounce line (the load comes to rest and "
+                "rebounds before it lands) or next to a patch that never bursts; "
+                "solve directly (direct=True, airbag lookup --direct)"
             ),
         }[self]
 
@@ -422,8 +425,9 @@ class Tables:
                 value = float(np.asarray(x)[bad].flat[0])
                 msg = (
                     f"`{a.name}` = {value:g} is outside the table's range {lo:g} to {hi:g}; "
-                    "pass direct=True to solve such points directly, or build a table "
-                    "that covers it (python -m build_tables --grid FILE)"
+                    "pass direct=True (airbag lookup --direct) to solve such points "
+                    "directly, or build a table that covers it "
+                    "(python -m build_tables --grid FILE)"
                 )
                 raise ValueError(msg)
 

@@ -1,0 +1,170 @@
+"""Spreadsheet exports of the chart database: CSV files or one xlsx workbook.
+
+Two layouts, both with the units and provenance of the table:
+
+* a tidy long table, one row per cell: Q, R, S, k, burst_psi, N, sigma, T1,
+  residual_energy, status;
+* chart-shaped tables, one per (S, k, burst_psi): rows Q, columns R, one block per
+  quantity (N, sigma, T1, residual_energy), the study's chart layout.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from .grid import AXES
+from .schema import variable_attrs
+from .solver import Status
+
+if TYPE_CHECKING:
+    from .tables import Tables
+
+#: Quantities exported, in column order.
+EXPORT_VARS: tuple[str, ...] = ("N", "sigma", "T1", "residual_energy")
+
+
+def _subset(tables: Tables, k: float | None, burst_psi: float | None) -> Any:
+    ds = tables.dataset[[*EXPORT_VARS, "status"]]
+    for name, value in (("k", k), ("burst_psi", burst_psi)):
+        if value is None:
+            continue
+        values = ds[name].values
+        match = np.flatnonzero(np.isclose(values, value, rtol=0, atol=1e-9))
+        if match.size == 0:
+            msg = f"`{name}` = {value:g} is not a table value; choose one of {values.tolist()}"
+            raise ValueError(msg)
+        ds = ds.isel({name: match})
+    return ds
+
+
+def _provenance(tables: Tables) -> list[tuple[str, str]]:
+    ds = tables.dataset
+    rows = [("table", str(tables.path))]
+    rows += [
+        (k, str(ds.attrs.get(k, "")))
+        for k in ("references", "package_version", "git_commit", "created", "grid_digest")
+    ]
+    rows.append(("status codes", json.dumps({s.name.lower(): s.value for s in Status})))
+    for name in (*AXES, *EXPORT_VARS):
+        a = variable_attrs(name)
+        rows.append((f"{name} [{a['units']}]", a["long_name"]))
+    return rows
+
+
+def _long_rows(ds: Any):
+    names = {s.value: s.name.lower() for s in Status}
+    coords = np.meshgrid(*(ds[a].values for a in AXES), indexing="ij")
+    cols = [c.ravel() for c in coords] + [ds[v].values.ravel() for v in EXPORT_VARS]
+    status = ds["status"].values.ravel()
+    for i in range(status.size):
+        yield [f"{c[i]:.10g}" for c in cols] + [names[int(status[i])]]
+
+
+def _chart_blocks(ds: Any, S: float, k: float, b: float) -> list[list[str]]:
+    cell = ds.sel(S=S, k=k, burst_psi=b)
+    R = ds["R"].values
+    rows: list[list[str]] = []
+    for name in EXPORT_VARS:
+        units = variable_attrs(name)["units"]
+        rows.append([f"{name} [{units}]  S = {S:.6g}, k = {k:g}, burst_psi = {b:g}"])
+        rows.append(["Q \\ R", *(f"{r:.6g}" for r in R)])
+        values = cell[name].transpose("Q", "R").values
+        for q, line in zip(ds["Q"].values, values, strict=True):
+            rows.append([f"{q:.6g}", *("" if not np.isfinite(v) else f"{v:.6g}" for v in line)])
+        rows.append([])
+    return rows
+
+
+def _combos(ds: Any):
+    for S in ds["S"].values:
+        for k in ds["k"].values:
+            for b in ds["burst_psi"].values:
+                yield float(S), float(k), float(b)
+
+
+def export_tables(
+    tables: Tables,
+    out: str | Path,
+    *,
+    fmt: str = "csv",
+    k: float | None = None,
+    burst_psi: float | None = None,
+) -> list[Path]:
+    """Write the table for spreadsheets.
+
+    Parameters
+    ----------
+    tables : Tables
+        An opened table.
+    out : path
+        Folder for ``csv`` (created), file for ``xlsx``.
+    fmt : {"csv", "xlsx"}
+        Output format.
+    k, burst_psi : float, optional
+        Export only this fabric stretch [-] / burst pressure [psi] (table values).
+
+    Returns
+    -------
+    list of Path
+        The files written.
+
+    Raises
+    ------
+    ValueError
+        For an unknown format or a ``k``/``burst_psi`` that is not a table value.
+    """
+    if fmt not in ("csv", "xlsx"):
+        msg = f"invalid format {fmt!r}; choose one of 'csv', 'xlsx'"
+        raise ValueError(msg)
+    ds = _subset(tables, k, burst_psi)
+    out = Path(out)
+    header = [*AXES, *EXPORT_VARS, "status"]
+    if fmt == "csv":
+        out.mkdir(parents=True, exist_ok=True)
+        written = []
+        about = out / "about.csv"
+        with about.open("w", newline="") as fh:
+            csv.writer(fh).writerows([("field", "value"), *_provenance(tables)])
+        written.append(about)
+        long_path = out / "cells.csv"
+        with long_path.open("w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(header)
+            w.writerows(_long_rows(ds))
+        written.append(long_path)
+        for S, kk, b in _combos(ds):
+            path = out / f"chart_S{S:.4g}_k{kk:g}_burst{b:g}.csv"
+            with path.open("w", newline="") as fh:
+                csv.writer(fh).writerows(_chart_blocks(ds, S, kk, b))
+            written.append(path)
+        return written
+    from openpyxl import Workbook
+
+    out.parent.mkdir(parents=True, exist_ok=True)
+    wb = Workbook(write_only=True)
+    ws = wb.create_sheet("about")
+    ws.append(["field", "value"])
+    for row in _provenance(tables):
+        ws.append(list(row))
+    ws = wb.create_sheet("cells")
+    ws.append(header)
+    for row in _long_rows(ds):
+        ws.append([float(x) for x in row[:-1]] + [row[-1]])
+    for S, kk, b in _combos(ds):
+        ws = wb.create_sheet(f"S{S:.4g} k{kk:g} b{b:g}"[:31])
+        for row in _chart_blocks(ds, S, kk, b):
+            ws.append([_cell(x) for x in row])
+    wb.save(out)
+    return [out]
+
+
+def _cell(text: str) -> Any:
+    try:
+        return float(text)
+    except ValueError:
+        return text

@@ -1,0 +1,120 @@
+"""The ``airbag`` command line and the spreadsheet exports."""
+
+from __future__ import annotations
+
+import csv
+import json
+
+import numpy as np
+import pytest
+
+from airbag_tables import open_tables, solve
+from airbag_tables.cli import main
+
+
+def _json(capsys) -> dict:
+    return json.loads(capsys.readouterr().out)
+
+
+def test_solve_json_equals_the_library(capsys) -> None:
+    assert main(["solve", "--Q", "1.38", "--R", "0.179", "--S", "22.2", "--json"]) == 0
+    out = _json(capsys)
+    sol = solve(1.38, 0.179, 22.2)
+    assert out["N"] == sol.N
+    assert out["sigma"] == sol.sigma
+    assert out["status"] == "LANDED"
+
+
+def test_lookup_and_invert_json(capsys) -> None:
+    assert main(["lookup", "--Q", "1.2", "--R", "0.2", "--S", "12", "--k", "0.25", "--json"]) == 0
+    out = _json(capsys)
+    ref = open_tables().lookup(1.2, 0.2, 12.0, 0.25)
+    assert out["N"] == pytest.approx(float(ref.N), rel=1e-12)
+    assert out["source"] == "CUBIC"
+    assert main(["invert", "--S", "13.3", "--N", "6", "--sigma", "0.3", "--json"]) == 0
+    inv = _json(capsys)
+    best = solve(inv["best"]["Q"], inv["best"]["R"], 13.3)
+    assert abs(best.N - 6) <= 0.01
+    assert abs(best.sigma - 0.3) <= 0.001
+
+
+def test_errors_are_one_line_and_nonzero(capsys) -> None:
+    assert main(["lookup", "--Q", "1.2", "--R", "0.2", "--S", "80"]) == 2
+    err = capsys.readouterr().err
+    assert "`S` = 80 is outside the table's range 1.5 to 40" in err
+    assert "Traceback" not in err
+    assert main(["solve", "--Q", "-1", "--R", "0.2", "--S", "10"]) == 2
+    assert "`Q` must be finite and >= 0" in capsys.readouterr().err
+    assert main(["info", "--table", "/nonexistent/t.h5"]) == 2
+    assert "python -m build_tables" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exc:
+        main(["solve", "--Q", "abc", "--R", "0.2", "--S", "10"])
+    assert exc.value.code == 2
+
+
+def test_bounce_region_exit_code(capsys) -> None:
+    assert main(["lookup", "--Q", "0.2", "--R", "0.3", "--S", "20", "--json"]) == 3
+    assert _json(capsys)["source"] == "BOUNCES"
+
+
+def test_info_and_history(capsys, tmp_path) -> None:
+    assert main(["info", "--json"]) == 0
+    info = _json(capsys)
+    assert info["axes"]["S"]["points"] == 25
+    path = tmp_path / "h.csv"
+    assert main(["history", "--Q", "1.38", "--R", "0.179", "--S", "22.2", "--out", str(path)]) == 0
+    with path.open() as fh:
+        rows = list(csv.DictReader(fh))
+    assert float(rows[-1]["y"]) == pytest.approx(0.15, abs=1e-12)
+    assert float(rows[-1]["T"]) == pytest.approx(solve(1.38, 0.179, 22.2).T1, abs=1e-12)
+
+
+def test_export_csv_round_trip(tmp_path, capsys) -> None:
+    out = tmp_path / "exp"
+    assert (
+        main(["export", "--format", "csv", "--out", str(out), "--k", "0.25", "--burst-psi", "5"])
+        == 0
+    )
+    ds = open_tables().dataset.sel(k=0.25, burst_psi=5.0)
+    with (out / "cells.csv").open() as fh:
+        rows = list(csv.DictReader(fh))
+    assert len(rows) == ds.sizes["Q"] * ds.sizes["R"] * ds.sizes["S"]
+    rng = np.random.default_rng(1)
+    for row in (rows[i] for i in rng.choice(len(rows), 50, replace=False)):
+        cell = ds.sel(Q=float(row["Q"]), R=float(row["R"]), S=float(row["S"]), method="nearest")
+        for name in ("N", "sigma", "T1", "residual_energy"):
+            v = float(cell[name])
+            if np.isfinite(v):
+                assert float(row[name]) == pytest.approx(v, rel=1e-8)
+            else:
+                assert row[name] == "nan"
+    charts = sorted(out.glob("chart_*.csv"))
+    assert len(charts) == ds.sizes["S"]
+    with charts[0].open() as fh:
+        block = list(csv.reader(fh))
+    assert block[0][0].startswith("N [g]")
+    assert len(block[1]) == ds.sizes["R"] + 1
+    assert (out / "about.csv").exists()
+
+
+def test_export_xlsx_round_trip(tmp_path) -> None:
+    openpyxl = pytest.importorskip("openpyxl")
+    path = tmp_path / "t.xlsx"
+    assert (
+        main(["export", "--format", "xlsx", "--out", str(path), "--k", "0", "--burst-psi", "0"])
+        == 0
+    )
+    wb = openpyxl.load_workbook(path, read_only=True)
+    assert wb.sheetnames[:2] == ["about", "cells"]
+    ds = open_tables().dataset.sel(k=0.0, burst_psi=0.0)
+    rows = wb["cells"].iter_rows(min_row=2, max_row=40, values_only=True)
+    for row in rows:
+        cell = ds.sel(Q=row[0], R=row[1], S=row[2], method="nearest")
+        v = float(cell["N"])
+        if np.isfinite(v):
+            assert row[5] == pytest.approx(v, rel=1e-8)
+
+
+def test_export_rejects_a_value_not_in_the_table(tmp_path, capsys) -> None:
+    assert main(["export", "--out", str(tmp_path / "x"), "--k", "0.3"]) == 2
+    assert "`k` = 0.3 is not a table value" in capsys.readouterr().err
