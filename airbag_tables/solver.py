@@ -128,12 +128,10 @@ _EV_BURST = 2
 _EV_LIFTOFF = 3
 _EV_TOUCHDOWN = 4
 _EV_PEAK = 5
-_EV_REST = 6
 
 # Layout of the result vector of `integrate`.
 _N, _SIGMA, _T1, _P1, _ERES, _LIFTED, _BOUNCES, _TPEAK, _NSTEPS, _NFEV = range(10)
-_N1, _S2, _T1F, _ERES1 = range(10, 14)
-N_RESULTS = 14
+N_RESULTS = 10
 
 
 @njit(cache=True)
@@ -172,8 +170,6 @@ def _event_value(kind, s, Qe, R, S, k, airborne, P_burst):
         return s[0] - P_burst
     if kind in (_EV_LIFTOFF, _EV_TOUCHDOWN):
         return s[1] - 1.0
-    if kind == _EV_REST:
-        return s[2]
     # _EV_PEAK: dP/dT on the continuous extension
     return derivatives(s[0], s[1], s[2], Qe, R, S, k, airborne)[0]
 
@@ -231,7 +227,7 @@ def integrate(
 ):
     """Integrate one landing; see the module docstring.
 
-    Writes the results into ``res`` (indices ``_N`` ... ``_ERES1``; NaN where undefined)
+    Writes the results into ``res`` (indices ``_N`` ... ``_NFEV``; NaN where undefined)
     and returns ``(status, n_hist)``. With ``stop_at_rest`` the integration stops at the
     first rebound with status 1 (or 5 when sealed): enough to tell whether the load
     lands in one stroke.
@@ -245,7 +241,6 @@ def integrate(
     Qd = np.empty((3, 4))
     cap = hist.shape[0]
     res[:] = np.nan
-    first_done = False
     t = 0.0
     sealed = P_burst > 1.0
     airborne = False
@@ -453,25 +448,9 @@ def integrate(
                 T_peak = t_new
             if s[2] < 0.0 and s_new[2] >= 0.0:
                 bounces += 1
-                if not first_done:
-                    # First stroke ends at rest above the ground: record its values
-                    # continued to y = 0.15 (v^2 = 2 a (y - y_rest) near the turning
-                    # point gives a negative "sigma^2"), smooth across the bounce line.
-                    if not have_dense:
-                        _dense_coefficients(K, Qd)
-                        have_dense = True
-                    th = _locate(
-                        _EV_REST, s[2], s_new[2], s, h, Qd, Qe, R, S, k, airborne, P_burst, work
-                    )
-                    _dense(s, h, Qd, th, work)
-                    a_rest = R * retardation(work[0], S, k)
-                    res[_N1] = N
-                    res[_S2] = -2.0 * a_rest * (work[1] - GROUND_HEIGHT_RATIO)
-                    res[_T1F] = t + th * h
-                    res[_ERES1] = residual_energy(work[0], R, S, k, GROUND_HEIGHT_RATIO)
-                    first_done = True
                 # A sealed bag is conservative: every later compression is the same,
                 # so the burst pressure is never reached and the load never lands.
+                # (stop_at_rest: the caller only asks whether the load rebounds.)
                 sealed_rebound = Qe == 0.0 or stop_at_rest
         t = t_new
         for i in range(3):
@@ -488,11 +467,6 @@ def integrate(
             res[_P1] = s[0]
             res[_ERES] = residual_energy(s[0], R, S, k, GROUND_HEIGHT_RATIO)
             res[_LIFTED] = 1.0 if retardation(s[0], S, k) >= 0.0 else 0.0
-            if not first_done:
-                res[_N1] = N
-                res[_S2] = s[2] * s[2]
-                res[_T1F] = t
-                res[_ERES1] = res[_ERES]
             return (0 if bounces == 0 else 1), n_hist
         if kind == _EV_BURST:
             sealed = False
@@ -528,10 +502,6 @@ def _integrate_batch(Q, R, S, k, P_burst, rtol, atol, t_max, max_steps, out_f, o
         out_f[2, j] = res[_T1]
         out_f[3, j] = res[_P1]
         out_f[4, j] = res[_ERES]
-        out_f[5, j] = res[_N1]
-        out_f[6, j] = res[_S2]
-        out_f[7, j] = res[_T1F]
-        out_f[8, j] = res[_ERES1]
         out_i[0, j] = st
         out_i[1, j] = int(res[_BOUNCES])
         out_i[2, j] = 1 if res[_LIFTED] == 1.0 else 0
@@ -627,15 +597,6 @@ class Solution:
         i.e. ``P1 >= 1 + 1/S`` for inextensible fabric).
     T_peak : float
         Time of the peak retardation [-].
-    N_first, sigma2_first, T1_first, residual_energy_first : float
-        The first stroke, continued smoothly across the bounce line: for a load that
-        lands in one stroke, N, sigma^2, T1 and residual energy; for one that first
-        comes to rest at height ``y_r`` above the ground, the peak so far, the
-        negative ``-2 a (y_r - 0.15)`` (``a`` its acceleration at rest: the turning
-        point's ``v^2 = 2 a (y - y_r)`` continued to the ground), and the time and
-        residual energy at rest [g], [-], [-], [-]. Where the load first nearly stops
-        high above the ground and then re-accelerates, sigma does not fall to 0 at the
-        bounce line and these jump across it; they are not tabulated.
     status : Status
         Outcome; ``success`` is true when the load landed.
     n_steps, n_fev : int
@@ -660,10 +621,6 @@ class Solution:
     status: Status
     n_steps: int
     n_fev: int
-    N_first: float = np.nan
-    sigma2_first: float = np.nan
-    T1_first: float = np.nan
-    residual_energy_first: float = np.nan
     history: Any = field(default=None, repr=False, compare=False)
 
     @property
@@ -708,8 +665,7 @@ class Solutions:
     """Results of :func:`solve_many`, numpy arrays of the broadcast input shape.
 
     Float results (``N``, ``sigma``, ``T1``, ``P1``, ``residual_energy``) are NaN where
-    ``status`` says the load did not land; ``status`` holds :class:`Status` codes. The
-    ``*_first`` arrays are the first stroke's values, as in :class:`Solution`.
+    ``status`` says the load did not land; ``status`` holds :class:`Status` codes.
     """
 
     Q: np.ndarray
@@ -726,10 +682,6 @@ class Solutions:
     lifted: np.ndarray
     status: np.ndarray
     n_steps: np.ndarray
-    N_first: np.ndarray
-    sigma2_first: np.ndarray
-    T1_first: np.ndarray
-    residual_energy_first: np.ndarray
 
     @property
     def success(self) -> np.ndarray:
@@ -893,10 +845,6 @@ def solve(
         bounces=int(res[_BOUNCES]),
         lifted=bool(res[_LIFTED] == 1.0),
         T_peak=float(res[_TPEAK]) if landed else np.nan,
-        N_first=float(res[_N1]),
-        sigma2_first=float(res[_S2]),
-        T1_first=float(res[_T1F]),
-        residual_energy_first=float(res[_ERES1]),
         status=status,
         n_steps=int(res[_NSTEPS]),
         n_fev=int(res[_NFEV]),
@@ -985,7 +933,7 @@ def solve_many(
     shape = arrays["Q"].shape
     flat = {name: np.ascontiguousarray(a, dtype=np.float64).ravel() for name, a in arrays.items()}
     n = flat["Q"].size
-    out_f = np.empty((9, n))
+    out_f = np.empty((5, n))
     out_i = np.empty((4, n), dtype=np.int64)
     P_burst = burst_pressure_ratio(flat["burst_psi"])
     inputs = (flat["Q"], flat["R"], flat["S"], flat["k"], P_burst)
@@ -1006,8 +954,4 @@ def solve_many(
         lifted=out_i[2].reshape(shape).astype(bool),
         status=out_i[0].reshape(shape).astype(np.int8),
         n_steps=out_i[3].reshape(shape).astype(np.int32),
-        N_first=out_f[5].reshape(shape),
-        sigma2_first=out_f[6].reshape(shape),
-        T1_first=out_f[7].reshape(shape),
-        residual_energy_first=out_f[8].reshape(shape),
     )
