@@ -15,8 +15,9 @@ import argparse
 import numpy as np
 
 from airbag_tables import open_tables, solve_many
+from airbag_tables.constants import AMBIENT_PRESSURE_LBF_FT2
 from airbag_tables.grid import AXES
-from airbag_tables.limits import USEFUL
+from airbag_tables.limits import MAX_LOADING_LB_FT2, USEFUL
 
 
 def useful_sample(tables, n: int, seed: int) -> dict[str, np.ndarray]:
@@ -50,6 +51,7 @@ def measure(tables, n: int, seed: int = 11) -> dict[str, np.ndarray]:
     return {
         "valid": valid,
         "source": look.source,
+        "S": pts["S"][valid],
         "N": np.abs(look.N / sol.N - 1)[valid],
         "sigma": np.abs(look.sigma - sol.sigma)[valid],
         "T1": np.abs(look.T1 - sol.T1)[valid],
@@ -69,13 +71,19 @@ def main() -> None:
         f"({int(np.sum(err['source'] == 0))} cubic, {int(np.sum(err['source'] == 1))} linear), "
         f"{args.points - n_valid} flagged invalid"
     )
-    print(f"{'':8} {'median':>9} {'p90':>9} {'p99':>9} {'max':>9}   target p99")
-    for name, target in (("N", "0.5 %"), ("sigma", "0.005"), ("T1", "0.01")):
-        e = err[name]
-        scale = 100 if name == "N" else 1
-        q = [np.median(e), np.percentile(e, 90), np.percentile(e, 99), e.max()]
-        unit = " %" if name == "N" else ""
-        print(f"{name:8} " + " ".join(f"{v * scale:9.4f}" for v in q) + f"   {target}{unit and ''}")
+    # S >= 6.05 is a loading below the study's practical limit of 350 lb/ft^2
+    s_practical = AMBIENT_PRESSURE_LBF_FT2 / MAX_LOADING_LB_FT2
+    for label, mask in (
+        ("all S", np.ones_like(err["S"], dtype=bool)),
+        (f"S >= {s_practical:.2f} (loading <= 350 lb/ft^2)", err["S"] >= s_practical),
+    ):
+        print(f"{label}: {int(mask.sum())} points")
+        print(f"{'':8} {'median':>9} {'p90':>9} {'p99':>9} {'max':>9}   target p99")
+        for name, target in (("N %", "0.5 %"), ("sigma", "0.005"), ("T1", "0.01")):
+            e = err[name.split()[0]][mask]
+            scale = 100 if name == "N %" else 1
+            q = [np.median(e), np.percentile(e, 90), np.percentile(e, 99), e.max()]
+            print(f"{name:8} " + " ".join(f"{v * scale:9.4f}" for v in q) + f"   {target}")
 
 
 if __name__ == "__main__":
