@@ -125,12 +125,22 @@ def _lagrange(u, nodes, start, m, w):
 
 
 @njit(cache=True)
-def _line_ok(ok, corner, axis, start, m):
-    idx = corner.copy()
-    for j in range(m):
-        idx[axis] = start + j
-        if not ok[idx[0], idx[1], idx[2], idx[3], idx[4]]:
-            return False
+def _line_ok(ok, lo, axis, start, m):
+    """Usable cells on the ``m`` nodes from ``start`` along ``axis``, through every corner
+    of the query's 2x2x2x2x2 box (the other axes at ``lo`` or ``lo + 1``)."""
+    idx = lo.copy()
+    for corner in range(16):
+        bit = 0
+        for ax in range(5):
+            if ax == axis:
+                continue
+            step = (corner >> bit) & 1
+            bit += 1
+            idx[ax] = min(lo[ax] + step, ok.shape[ax] - 1)
+        for j in range(m):
+            idx[axis] = start + j
+            if not ok[idx[0], idx[1], idx[2], idx[3], idx[4]]:
+                return False
     return True
 
 
@@ -166,7 +176,7 @@ def _interp_range(values, ok, nodes0, nodes1, nodes2, nodes3, nodes4, U, out, so
 
     Per point: the centred 4-point stencil on every axis; if it touches an unusable
     cell, each axis takes the first 4-point stencil (centred, shifted up, shifted down)
-    whose nodes are usable along the axis through the nearest corner, or its 2-point
+    whose nodes are usable along the axis through every corner of the box, or its 2-point
     interval; if that product still touches one, plain multilinear; else flagged.
     """
     nq = values.shape[5]
@@ -174,20 +184,13 @@ def _interp_range(values, ok, nodes0, nodes1, nodes2, nodes3, nodes4, U, out, so
     first = np.zeros(5, dtype=np.int64)
     cnt = np.zeros(5, dtype=np.int64)
     lo = np.zeros(5, dtype=np.int64)
-    corner = np.zeros(5, dtype=np.int64)
     acc = np.zeros(nq)
     nodes = (nodes0, nodes1, nodes2, nodes3, nodes4)
     for p in range(p0, p1):
         for ax in range(5):
             nd = nodes[ax]
             n = nd.shape[0]
-            if n == 1:
-                lo[ax] = 0
-                corner[ax] = 0
-            else:
-                lo[ax] = _interval(U[p, ax], nd)
-                t = (U[p, ax] - nd[lo[ax]]) / (nd[lo[ax] + 1] - nd[lo[ax]])
-                corner[ax] = lo[ax] if t < 0.5 else lo[ax] + 1
+            lo[ax] = 0 if n == 1 else _interval(U[p, ax], nd)
         done = False
         for attempt in range(3):
             all_cubic = True
@@ -207,11 +210,7 @@ def _interp_range(values, ok, nodes0, nodes1, nodes2, nodes3, nodes4, U, out, so
                     else:
                         for cand in (centred, lo[ax], lo[ax] - 2):
                             c = max(0, min(cand, n - 4))
-                            if (
-                                c <= lo[ax]
-                                and lo[ax] + 1 <= c + 3
-                                and _line_ok(ok, corner, ax, c, 4)
-                            ):
+                            if c <= lo[ax] and lo[ax] + 1 <= c + 3 and _line_ok(ok, lo, ax, c, 4):
                                 m, start = 4, c
                                 break
                 if m == 2:
@@ -532,14 +531,24 @@ class Tables:
         with np.errstate(invalid="ignore", divide="ignore"):
             xi = (U[:, 0] - lqb[:, 0]) / (self._log_q_max - lqb[:, 0])
         beyond = ~(xi >= 0.0) | (s1 == Source.INVALID)  # NaN: no landing on the line
-        V[:, 0] = np.clip(np.where(beyond, 0.0, xi), 0.0, 1.0)
-        o = np.empty((n, len(LOOKUP_VARS)))
-        s2 = np.empty(n, dtype=np.int8)
-        run(self._values, self._ok, self._nodes, V, o, s2)
-        o = _from_smooth(o)
-        s = np.maximum(s1, s2)
-        s[beyond] = Source.BOUNCES
-        o[beyond] = np.nan
+        o = np.full((n, len(LOOKUP_VARS)), np.nan)
+        s = np.full(n, Source.BOUNCES, dtype=np.int8)
+        if n == 1:  # the scalar path: no index arrays
+            if not beyond[0]:
+                V[0, 0] = min(max(xi[0], 0.0), 1.0)
+                run(self._values, self._ok, self._nodes, V, o, s)
+                o[:] = _from_smooth(o)
+                s[0] = Source.BOUNCES if s[0] == Source.INVALID else max(s1[0], s[0])
+            return o, s
+        keep = np.flatnonzero(~beyond)
+        if keep.size:
+            V = np.ascontiguousarray(V[keep])
+            V[:, 0] = np.clip(xi[keep], 0.0, 1.0)
+            o2 = np.empty((keep.size, len(LOOKUP_VARS)))
+            s2 = np.empty(keep.size, dtype=np.int8)
+            run(self._values, self._ok, self._nodes, V, o2, s2)
+            o[keep] = _from_smooth(o2)
+            s[keep] = np.where(s2 == Source.INVALID, Source.BOUNCES, np.maximum(s1[keep], s2))
         return o, s
 
     def _lookup_scalar(self, *values: float) -> Lookup | None:
