@@ -31,7 +31,16 @@ from .constants import REFERENCE
 from .grid import AXES, DEFAULT_GRID, Grid
 from .model import burst_pressure_ratio
 from .schema import SCHEMA_VERSION, variable_attrs
-from .solver import ATOL, MAX_STEPS, RTOL, T_MAX, Status, bounce_line, solve_many
+from .solver import (
+    ATOL,
+    MAX_STEPS,
+    RTOL,
+    T_MAX,
+    Status,
+    bounce_line,
+    burst_threshold,
+    solve_many,
+)
 
 #: Cells per joblib task: about a second of work, so scheduling overhead stays small.
 BLOCK_CELLS: int = 4096
@@ -154,8 +163,18 @@ def solve_block(
     return block, arrays
 
 
-def solve_lines(grid: Grid, block: int) -> tuple[int, dict[str, np.ndarray]]:
-    """Bounce line and landed-side lookup cells of one block of (R, S, k, burst) lines.
+def burst_thresholds(grid: Grid) -> np.ndarray:
+    """Largest bursting patch pressure [psi] at every (R, S, k) node, shape (R, S, k)."""
+    R, S, k = np.meshgrid(*(grid.axis(a).array for a in ("R", "S", "k")), indexing="ij")
+    out = np.empty(R.size)
+    burst_threshold(R.ravel(), S.ravel(), k.ravel(), RTOL, ATOL, out)
+    return out.reshape(R.shape)
+
+
+def solve_lines(
+    grid: Grid, block: int, thresholds: np.ndarray
+) -> tuple[int, dict[str, np.ndarray]]:
+    """Bounce line and landed-side lookup cells of one block of (R, S, k, eta) lines.
 
     Parameters
     ----------
@@ -163,6 +182,8 @@ def solve_lines(grid: Grid, block: int) -> tuple[int, dict[str, np.ndarray]]:
         The table grid.
     block : int
         Block number: lines ``block * BLOCK_LINES`` up to the next block, in C order.
+    thresholds : ndarray
+        :func:`burst_thresholds` of the grid [psi].
 
     Returns
     -------
@@ -173,6 +194,11 @@ def solve_lines(grid: Grid, block: int) -> tuple[int, dict[str, np.ndarray]]:
     start = block * BLOCK_LINES
     stop = min(start + BLOCK_LINES, grid.n_lines)
     pts = grid.line_points(start, stop)
+    # the lines' burst pressures: eta * min(b*, b_max) = burst_node * min(b* / b_max, 1)
+    idx = np.unravel_index(np.arange(start, stop), grid.line_shape)
+    b_max = grid.axis("burst_psi").values[-1]
+    scale = np.minimum(thresholds[idx[0], idx[1], idx[2]] / b_max, 1.0) if b_max > 0 else 1.0
+    pts["burst_psi"] = pts["burst_psi"] * scale
     q_axis = grid.axis("Q")
     q_high = q_axis.values[-1]
     q_low = q_axis.values[0] * Q_BOUNCE_SEARCH_FACTOR
@@ -201,10 +227,10 @@ def solve_lines(grid: Grid, block: int) -> tuple[int, dict[str, np.ndarray]]:
     return block, arrays
 
 
-def _run_task(grid: Grid, kind: str, block: int, block_cells: int):
+def _run_task(grid: Grid, kind: str, block: int, block_cells: int, thresholds: np.ndarray):
     if kind == "cells":
         return kind, *solve_block(grid, block, block_cells)
-    return kind, *solve_lines(grid, block)
+    return kind, *solve_lines(grid, block, thresholds)
 
 
 def _save_block(folder: Path, kind: str, block: int, arrays: dict[str, np.ndarray]) -> None:
@@ -280,9 +306,15 @@ def to_dataset(grid: Grid, arrays: dict[str, np.ndarray]) -> Any:
             attrs["flag_values"] = np.array([s.value for s in Status], dtype=np.int8)
             attrs["flag_meanings"] = " ".join(s.name.lower() for s in Status)
         data[name] = (AXES, arrays[name].reshape(grid.shape), attrs)
-    line_dims = AXES[1:]
+    line_dims = ("R", "S", "k", "eta")
     landed_dims = ("xi", *line_dims)
     coords["xi"] = ("xi", np.asarray(grid.xi), variable_attrs("xi"))
+    coords["eta"] = ("eta", grid.eta, variable_attrs("eta"))
+    data["burst_threshold_psi"] = (
+        ("R", "S", "k"),
+        arrays["burst_threshold_psi"],
+        variable_attrs("burst_threshold_psi"),
+    )
     data["Q_bounce"] = (
         line_dims,
         arrays["Q_bounce"].reshape(grid.line_shape),
@@ -322,6 +354,7 @@ def _encoding(grid: Grid) -> dict[str, dict[str, Any]]:
     gz = {"compression": "gzip", "compression_opts": 4, "shuffle": True}
     enc = {name: {**gz, "chunksizes": chunks} for name in FLOAT_VARS + INT_VARS}
     enc["Q_bounce"] = {**gz, "chunksizes": (r, s, 1, 1)}
+    enc["burst_threshold_psi"] = {**gz}
     for name in (*LANDED_VARS, "status_landed"):
         enc[name] = {**gz, "chunksizes": (len(grid.xi), r, s, 1, 1)}
     return enc
@@ -489,6 +522,7 @@ def build(
         shutil.rmtree(folder)
     folder.mkdir(exist_ok=True)
     n_line_blocks = -(-grid.n_lines // BLOCK_LINES)
+    thresholds = burst_thresholds(grid)
     done = {
         "cells": _load_blocks(folder, "cells", n_blocks),
         "lines": _load_blocks(folder, "lines", n_line_blocks),
@@ -535,7 +569,8 @@ def build(
                         pre_dispatch="2*n_jobs" if backend != "dask" else "all",
                     )
                     for kind, block, arrays in runner(
-                        delayed(_run_task)(grid, kind, b, block_cells) for kind, b in todo
+                        delayed(_run_task)(grid, kind, b, block_cells, thresholds)
+                        for kind, b in todo
                     ):
                         _save_block(folder, kind, block, arrays)
                         done[kind][block] = arrays
@@ -553,6 +588,7 @@ def build(
     }
     for name in ("Q_bounce", *LANDED_VARS, "status_landed"):
         arrays[name] = np.concatenate([done["lines"][b][name] for b in range(n_line_blocks)])
+    arrays["burst_threshold_psi"] = thresholds
     ds = to_dataset(grid, arrays)
     write_table(ds, out)
     shutil.rmtree(folder, ignore_errors=True)

@@ -281,6 +281,17 @@ class Grid:
         return hashlib.sha256(self.to_json().encode()).hexdigest()
 
     @property
+    def eta(self) -> np.ndarray:
+        """Nodes of the lookup table's burst coordinate ``eta = burst / min(b*, b_max)``.
+
+        ``b*`` is the largest burst pressure that still bursts at that (R, S, k) and
+        ``b_max`` the grid's largest burst pressure; the nodes are the burst axis over
+        ``b_max``, so where ``b* >= b_max`` the lookup table's burst nodes are the grid's.
+        """
+        b = self.axis("burst_psi").array
+        return b / b[-1] if b[-1] > 0 else np.zeros_like(b)
+
+    @property
     def line_shape(self) -> tuple[int, ...]:
         """Shape of the (R, S, k, burst_psi) lines along Q."""
         return self.shape[1:]

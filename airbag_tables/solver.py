@@ -36,7 +36,7 @@ from numba import njit
 
 from . import model
 from ._validation import broadcast_inputs, check_positive_int, check_scalar
-from .constants import GROUND_HEIGHT_RATIO
+from .constants import AMBIENT_PRESSURE_PSI, GROUND_HEIGHT_RATIO
 from .model import (
     LINEAR_FABRIC,
     FabricLaw,
@@ -130,8 +130,8 @@ _EV_TOUCHDOWN = 4
 _EV_PEAK = 5
 
 # Layout of the result vector of `integrate`.
-_N, _SIGMA, _T1, _P1, _ERES, _LIFTED, _BOUNCES, _TPEAK, _NSTEPS, _NFEV = range(10)
-N_RESULTS = 10
+_N, _SIGMA, _T1, _P1, _ERES, _LIFTED, _BOUNCES, _TPEAK, _NSTEPS, _NFEV, _PPEAK = range(11)
+N_RESULTS = 11
 
 
 @njit(cache=True)
@@ -175,9 +175,9 @@ def _event_value(kind, s, Qe, R, S, k, airborne, P_burst):
 
 
 @njit(cache=True)
-def _locate(kind, f_lo, f_hi, s0, h, Qd, Qe, R, S, k, airborne, P_burst, work):
-    """Zero of an event function on theta in (0, 1], Illinois regula falsi."""
-    a, b = 0.0, 1.0
+def _locate(kind, f_lo, f_hi, s0, h, Qd, Qe, R, S, k, airborne, P_burst, work, theta_hi=1.0):
+    """Zero of an event function on theta in (0, theta_hi], Illinois regula falsi."""
+    a, b = 0.0, theta_hi
     fa, fb = f_lo, f_hi
     side = 0
     for _ in range(80):
@@ -246,6 +246,7 @@ def integrate(
     airborne = False
     Qe = 0.0 if sealed else Q
     N = retardation(s[0], S, k)
+    res[_PPEAK] = s[0]
     T_peak = 0.0
     bounces = 0
     n_steps = 0
@@ -386,27 +387,45 @@ def integrate(
             )
             if th < theta:
                 kind, theta = _EV_TOUCHDOWN, th
-        if sealed and s_new[0] >= P_burst:
-            if not have_dense:
-                _dense_coefficients(K, Qd)
-                have_dense = True
-            th = _locate(
-                _EV_BURST,
-                s[0] - P_burst,
-                s_new[0] - P_burst,
-                s,
-                h,
-                Qd,
-                Qe,
-                R,
-                S,
-                k,
-                airborne,
-                P_burst,
-                work,
-            )
-            if th < theta:
-                kind, theta = _EV_BURST, th
+        if sealed:
+            # The patch bursts where P first reaches P_burst: at the step's end, or
+            # before a pressure maximum inside the step that exceeds it.
+            th_hi = -1.0
+            if s_new[0] >= P_burst:
+                th_hi = 1.0
+            elif K[0, 0] > 0.0 and K[6, 0] < 0.0:
+                if not have_dense:
+                    _dense_coefficients(K, Qd)
+                    have_dense = True
+                tp = _locate(
+                    _EV_PEAK, K[0, 0], K[6, 0], s, h, Qd, Qe, R, S, k, airborne, P_burst, work
+                )
+                _dense(s, h, Qd, tp, work)
+                if work[0] >= P_burst:
+                    th_hi = tp
+            if th_hi > 0.0:
+                if not have_dense:
+                    _dense_coefficients(K, Qd)
+                    have_dense = True
+                _dense(s, h, Qd, th_hi, work)
+                th = _locate(
+                    _EV_BURST,
+                    s[0] - P_burst,
+                    work[0] - P_burst,
+                    s,
+                    h,
+                    Qd,
+                    Qe,
+                    R,
+                    S,
+                    k,
+                    airborne,
+                    P_burst,
+                    work,
+                    th_hi,
+                )
+                if th < theta:
+                    kind, theta = _EV_BURST, th
         if kind != _EV_NONE:
             _dense(s, h, Qd, theta, s_ev)
             if kind in (_EV_LIFTOFF, _EV_TOUCHDOWN):
@@ -440,12 +459,14 @@ def integrate(
                 if n_peak > N:
                     N = n_peak
                     T_peak = t + th * h
+                    res[_PPEAK] = work[0]
                 if record:
                     n_hist = _record(hist, n_hist, t + th * h, work, cap)
             n_end = retardation(s_new[0], S, k)
             if n_end > N:
                 N = n_end
                 T_peak = t_new
+                res[_PPEAK] = s_new[0]
             if s[2] < 0.0 and s_new[2] >= 0.0:
                 bounces += 1
                 # A sealed bag is conservative: every later compression is the same,
@@ -515,6 +536,22 @@ def lands_in_one_stroke(Q, R, S, k, P_burst, rtol, atol):
     res = np.empty(N_RESULTS)
     st, _ = integrate(Q, R, S, k, P_burst, rtol, atol, T_MAX, MAX_STEPS, False, dummy, res, True)
     return st == 0
+
+
+@njit(cache=True)
+def burst_threshold(R, S, k, rtol, atol, out):
+    """Largest patch burst pressure [psi] that bursts, for each (R, S, k).
+
+    Before its patch bursts a bag is sealed, whatever its orifice: it bursts only if the
+    sealed bag's peak pressure (at its deepest compression, or at impact when the load
+    lands on the sealed spring) exceeds the burst pressure. ``out[j]`` is that peak's
+    gauge pressure.
+    """
+    dummy = np.empty((1, 4))
+    res = np.empty(N_RESULTS)
+    for j in range(R.shape[0]):
+        integrate(0.0, R[j], S[j], k[j], 1.0, rtol, atol, T_MAX, MAX_STEPS, False, dummy, res, True)
+        out[j] = (res[_PPEAK] - 1.0) * AMBIENT_PRESSURE_PSI
 
 
 @njit(cache=True)

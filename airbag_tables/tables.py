@@ -376,15 +376,23 @@ class Tables:
         self.dataset = dataset
         self.path = path
         self.grid = Grid.from_json(dataset.attrs["grid_spec"])
-        line_nodes = [
-            np.ascontiguousarray(_transform(self.grid, a.name, a.array)) for a in self.grid.axes[1:]
-        ]
-        # stage 1: log Q of the bounce line over (R, S, k, burst), a dummy first axis
+        R_nodes, S_nodes, k_nodes = (
+            np.ascontiguousarray(_transform(self.grid, a, self.grid.axis(a).array))
+            for a in ("R", "S", "k")
+        )
+        line_nodes = [R_nodes, S_nodes, k_nodes, np.ascontiguousarray(self.grid.eta)]
+        # stage 0: log of the burst threshold b* over (R, S, k), dummy first and last axes
+        lbt = np.log(dataset["burst_threshold_psi"].values.astype(np.float64))
+        self._bt_values = np.ascontiguousarray(lbt[None, ..., None, None])
+        self._bt_ok = np.ascontiguousarray(np.isfinite(self._bt_values[..., 0]))
+        self._bt_nodes = [np.zeros(1), R_nodes, S_nodes, k_nodes, np.zeros(1)]
+        self._b_max = self.grid.axis("burst_psi").values[-1]
+        # stage 1: log Q of the bounce line over (R, S, k, eta), a dummy first axis
         lqb = np.log(dataset["Q_bounce"].values.astype(np.float64))
         self._qb_values = np.ascontiguousarray(lqb[None, ..., None])
         self._qb_ok = np.ascontiguousarray(np.isfinite(self._qb_values[..., 0]))
         self._qb_nodes = [np.zeros(1), *line_nodes]
-        # stage 2: the landed side over (xi, R, S, k, burst)
+        # stage 2: the landed side over (xi, R, S, k, eta)
         self._values = np.ascontiguousarray(
             _to_smooth(
                 np.stack(
@@ -514,7 +522,7 @@ class Tables:
         )
 
     def _interpolate(self, U: np.ndarray, parallel: bool) -> tuple[np.ndarray, np.ndarray]:
-        """Both stages at transformed points ``U`` (n, 5), ``U[:, 0] = log Q``."""
+        """All stages at transformed points ``U`` (n, 5): log Q, log R, log S, k, burst."""
         n = U.shape[0]
         run = (
             _interp
@@ -525,12 +533,23 @@ class Tables:
         )
         V = U.copy()
         V[:, 0] = 0.0
+        V[:, 4] = 0.0
+        lbt = np.empty((n, 1))
+        s0 = np.empty(n, dtype=np.int8)
+        run(self._bt_values, self._bt_ok, self._bt_nodes, V, lbt, s0)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            cap = np.minimum(np.exp(lbt[:, 0]), self._b_max)
+            eta = np.where(U[:, 4] > 0.0, U[:, 4] / cap, 0.0)
+        # eta > 1: the patch never bursts (a sealed rebound)
+        sealed = ~(eta <= 1.0 + 1e-12)
+        V[:, 4] = np.clip(np.where(sealed, 0.0, eta), 0.0, 1.0)
         lqb = np.empty((n, 1))
         s1 = np.empty(n, dtype=np.int8)
         run(self._qb_values, self._qb_ok, self._qb_nodes, V, lqb, s1)
         with np.errstate(invalid="ignore", divide="ignore"):
             xi = (U[:, 0] - lqb[:, 0]) / (self._log_q_max - lqb[:, 0])
-        beyond = ~(xi >= 0.0) | (s1 == Source.INVALID)  # NaN: no landing on the line
+        # NaN: no landing on the line
+        beyond = ~(xi >= 0.0) | (s1 == Source.INVALID) | sealed | (s0 == Source.INVALID)
         o = np.full((n, len(LOOKUP_VARS)), np.nan)
         s = np.full(n, Source.BOUNCES, dtype=np.int8)
         if n == 1:  # the scalar path: no index arrays
@@ -538,7 +557,7 @@ class Tables:
                 V[0, 0] = min(max(xi[0], 0.0), 1.0)
                 run(self._values, self._ok, self._nodes, V, o, s)
                 o[:] = _from_smooth(o)
-                s[0] = Source.BOUNCES if s[0] == Source.INVALID else max(s1[0], s[0])
+                s[0] = Source.BOUNCES if s[0] == Source.INVALID else max(s0[0], s1[0], s[0])
             return o, s
         keep = np.flatnonzero(~beyond)
         if keep.size:
@@ -548,7 +567,9 @@ class Tables:
             s2 = np.empty(keep.size, dtype=np.int8)
             run(self._values, self._ok, self._nodes, V, o2, s2)
             o[keep] = _from_smooth(o2)
-            s[keep] = np.where(s2 == Source.INVALID, Source.BOUNCES, np.maximum(s1[keep], s2))
+            s[keep] = np.where(
+                s2 == Source.INVALID, Source.BOUNCES, np.maximum(np.maximum(s0, s1)[keep], s2)
+            )
         return o, s
 
     def _lookup_scalar(self, *values: float) -> Lookup | None:

@@ -93,27 +93,49 @@ def test_file_is_self_describing_and_matches_direct_solves(small_table: Path) ->
             )
         np.testing.assert_array_equal(ds.status.values.ravel(), ref.status)
         np.testing.assert_array_equal(ds.bounces.values.ravel(), ref.bounces)
+        # the burst threshold: just below it the patch bursts, just above it never does
+        bt = ds.burst_threshold_psi.values
+        assert ds.burst_threshold_psi.dims == ("R", "S", "k")
+        for i, j, m in [(0, 0, 0), (1, 1, 1), (3, 2, 0)]:
+            R, S, k = grid.axis("R").values[i], grid.axis("S").values[j], grid.axis("k").values[m]
+            below = solve_many(2.0, R, S, k, bt[i, j, m] * (1 - 1e-6))
+            above = solve_many(2.0, R, S, k, bt[i, j, m] * (1 + 1e-6))
+            if above.status != Status.LANDED:  # (not a load that lands on the sealed spring)
+                assert above.status == Status.SEALED_REBOUND
+                assert below.status != Status.SEALED_REBOUND
         # the bounce line: just above Q_bounce the load lands in one stroke, just below
         # it comes to rest first (an independent check of the build's bisection)
         qb = ds.Q_bounce.values
-        assert ds.Q_bounce.dims == AXES[1:]
+        assert ds.Q_bounce.dims == ("R", "S", "k", "eta")
+        b_max = grid.axis("burst_psi").values[-1]
+
+        def line(idx):
+            i, j, m, e = idx
+            burst = ds.eta.values[e] * min(bt[i, j, m], b_max)
+            return (
+                grid.axis("R").values[i],
+                grid.axis("S").values[j],
+                grid.axis("k").values[m],
+                burst,
+            )
+
         lines = np.argwhere(np.isfinite(qb) & (qb > grid.axis("Q").values[0]))
         assert len(lines) >= 5
-        for line in lines[:: max(1, len(lines) // 8)]:
-            R, S, k, b = (grid.axes[j + 1].values[i] for j, i in enumerate(line))
-            q = qb[tuple(line)]
+        for idx in lines[:: max(1, len(lines) // 8)]:
+            R, S, k, b = line(idx)
+            q = qb[tuple(idx)]
             above = solve_many(q * (1 + 1e-6), R, S, k, b)
             below = solve_many(q * (1 - 1e-6), R, S, k, b)
             assert above.status == Status.LANDED
             assert below.status != Status.LANDED
         # landed-side cells are solves at Q = Q_b (Q_max / Q_b)^xi
         xi = ds.xi.values
-        for line in lines[:3]:
-            R, S, k, b = (grid.axes[j + 1].values[i] for j, i in enumerate(line))
-            q = qb[tuple(line)]
+        for idx in lines[:3]:
+            R, S, k, b = line(idx)
+            q = qb[tuple(idx)]
             Q = q * (grid.axis("Q").values[-1] / q) ** xi
             sol = solve_many(Q, R, S, k, b)
-            sel = (slice(None), *line)
+            sel = (slice(None), *idx)
             np.testing.assert_array_equal(ds.N_landed.values[sel], sol.N.astype(np.float32))
             np.testing.assert_array_equal(ds.status_landed.values[sel], sol.status)
         for name in ("N_landed", "sigma_landed", "T1_landed", "residual_energy_landed", "xi"):

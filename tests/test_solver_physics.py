@@ -144,3 +144,22 @@ def test_step_limit_is_a_status_and_does_not_stop_the_batch() -> None:
     assert out.status[0] == Status.LANDED
     assert out.status[1] in (Status.STEP_LIMIT, Status.LANDED_AFTER_BOUNCE, Status.NOT_LANDED)
     assert not np.isnan(out.N[0])
+
+
+def test_patch_bursts_at_the_sealed_peak_pressure() -> None:
+    # Before it bursts the bag is sealed, so it bursts iff the sealed spring's peak
+    # pressure exceeds the burst pressure. The peak follows from energy conservation:
+    # 1/2 + R (1 - y) = R S int_y^1 (y'^-gamma - 1) dy' at the deepest compression y.
+    from scipy.optimize import brentq
+
+    R, S = 0.2, 10.0
+
+    def energy(y: float) -> float:
+        work = (y ** (1 - GAMMA) - 1) / (GAMMA - 1) - (1 - y)
+        return 0.5 + R * (1 - y) - R * S * work
+
+    y_min = brentq(energy, 0.16, 0.999)
+    b_star = (y_min**-GAMMA - 1) * 14.7
+    # the crossing lies inside an integration step, before the pressure maximum
+    assert solve(1.5, R, S, burst_psi=b_star * (1 - 1e-4)).status is not Status.SEALED_REBOUND
+    assert solve(1.5, R, S, burst_psi=b_star * (1 + 1e-4)).status is Status.SEALED_REBOUND

@@ -50,11 +50,15 @@ def test_lookup_reproduces_the_landed_table_nodes(tables) -> None:
     # the stored cell (up to float32 storage and the log transform)
     ds = tables.dataset
     qb = ds.Q_bounce.values
+    bt = ds.burst_threshold_psi.values
     lines = np.argwhere(np.isfinite(qb))[::997]
     q_max = DEFAULT_GRID.axis("Q").values[-1]
+    b_max = DEFAULT_GRID.axis("burst_psi").values[-1]
     n_valid = 0
     for line in lines:
-        R, S, k, b = (DEFAULT_GRID.axes[j + 1].values[i] for j, i in enumerate(line))
+        i, j, m, e = line
+        R, S, k = (DEFAULT_GRID.axis(a).values[n] for a, n in zip("RSk", (i, j, m), strict=True))
+        b = ds.eta.values[e] * min(bt[i, j, m], b_max)
         q = qb[tuple(line)]
         Q = np.minimum(q * (q_max / q) ** ds.xi.values, q_max)
         res = tables.lookup(Q, R, S, k, b)
@@ -65,6 +69,7 @@ def test_lookup_reproduces_the_landed_table_nodes(tables) -> None:
             np.testing.assert_allclose(
                 getattr(res, name)[ok], ds[f"{name}_landed"].values[sel][ok], rtol=2e-6, atol=1e-6
             )
+    assert n_valid > 0.5 * len(lines) * ds.sizes["xi"]
 
 
 def test_lookup_accuracy_against_direct_solves(tables) -> None:
