@@ -171,7 +171,7 @@ def _accumulate(values, ok, first, cnt, w, acc):
 
 
 @njit(cache=True)
-def _interp_range(values, ok, nodes0, nodes1, nodes2, nodes3, nodes4, U, out, source, p0, p1):
+def _interp_range(values, ok, nodes, U, out, source, p0, p1, scratch):
     """Interpolate packed ``values[..., q]`` at transformed points ``U[p0:p1]``.
 
     Per point: the centred 4-point stencil on every axis; if it touches an unusable
@@ -180,12 +180,7 @@ def _interp_range(values, ok, nodes0, nodes1, nodes2, nodes3, nodes4, U, out, so
     interval; if that product still touches one, plain multilinear; else flagged.
     """
     nq = values.shape[5]
-    w = np.zeros((5, 4))
-    first = np.zeros(5, dtype=np.int64)
-    cnt = np.zeros(5, dtype=np.int64)
-    lo = np.zeros(5, dtype=np.int64)
-    acc = np.zeros(nq)
-    nodes = (nodes0, nodes1, nodes2, nodes3, nodes4)
+    w, first, cnt, lo, acc = scratch
     for p in range(p0, p1):
         for ax in range(5):
             nd = nodes[ax]
@@ -229,36 +224,86 @@ def _interp_range(values, ok, nodes0, nodes1, nodes2, nodes3, nodes4, U, out, so
             source[p] = 3
 
 
+@njit(cache=True)
+def _scratch():
+    """Work arrays of :func:`_interp_range` (weights, stencil starts and sizes, ...)."""
+    return (
+        np.zeros((5, 4)),
+        np.zeros(5, dtype=np.int64),
+        np.zeros(5, dtype=np.int64),
+        np.zeros(5, dtype=np.int64),
+        np.zeros(len(LOOKUP_VARS)),
+    )
+
+
+@njit(cache=True)
+def _pipeline_range(bt, qb, land, b_max, log_q_max, U, out, source, p0, p1):
+    """The three lookup stages for points ``p0:p1`` of ``U`` (log Q, log R, log S, k, burst).
+
+    ``bt``, ``qb``, ``land`` are (values, ok, nodes) of the burst threshold, the bounce
+    line and the landed-side table. Codes as :class:`Source`; 4 is "bounces".
+    """
+    nq = out.shape[1]
+    scratch = _scratch()
+    V = np.empty((1, 5))
+    o1 = np.empty((1, 1))
+    s1 = np.empty(1, dtype=np.int8)
+    o4 = np.empty((1, nq))
+    for p in range(p0, p1):
+        for j in range(5):
+            V[0, j] = U[p, j]
+        V[0, 0] = 0.0
+        V[0, 4] = 0.0
+        _interp_range(bt[0], bt[1], bt[2], V, o1, s1, 0, 1, scratch)
+        code = s1[0]
+        cap = min(math.exp(o1[0, 0]), b_max)
+        eta = U[p, 4] / cap if U[p, 4] > 0.0 else 0.0
+        beyond = code == 3 or not (eta <= 1.0 + 1e-12)  # eta > 1: the patch never bursts
+        xi = 0.0
+        if not beyond:
+            V[0, 4] = min(max(eta, 0.0), 1.0)
+            _interp_range(qb[0], qb[1], qb[2], V, o1, s1, 0, 1, scratch)
+            code = max(code, s1[0])
+            xi = (U[p, 0] - o1[0, 0]) / (log_q_max - o1[0, 0])
+            beyond = s1[0] == 3 or not (xi >= 0.0)  # NaN: no landing on the line
+        if not beyond:
+            V[0, 0] = min(max(xi, 0.0), 1.0)
+            _interp_range(land[0], land[1], land[2], V, o4, s1, 0, 1, scratch)
+            beyond = s1[0] == 3
+            code = max(code, s1[0])
+        if beyond:
+            for q in range(nq):
+                out[p, q] = np.nan
+            source[p] = 4
+        else:
+            for q in range(nq):
+                out[p, q] = o4[0, q]
+            out[p, 0] = math.exp(o4[0, 0]) - 1.0  # inverse of _to_smooth
+            out[p, 2] = math.exp(o4[0, 2])
+            source[p] = code
+
+
 #: Points per thread chunk of a parallel lookup; below two chunks one thread is used.
 _CHUNK = 4096
 
 
 @njit(cache=True, parallel=True)
-def _interp_parallel(values, ok, nodes0, nodes1, nodes2, nodes3, nodes4, U, out, source):
+def _pipeline_parallel(
+    bt_v, bt_ok, b0, b1, b2, b3, b4,
+    qb_v, qb_ok, q0, q1, q2, q3, q4,
+    la_v, la_ok, l0, l1, l2, l3, l4,
+    b_max, log_q_max, U, out, source,
+):  # fmt: skip
+    # arrays one by one: numba's parallel loops take no nested tuples of arrays
     n = U.shape[0]
     n_chunks = (n + _CHUNK - 1) // _CHUNK
     for c in prange(n_chunks):
-        _interp_range(
-            values,
-            ok,
-            nodes0,
-            nodes1,
-            nodes2,
-            nodes3,
-            nodes4,
-            U,
-            out,
-            source,
-            c * _CHUNK,
-            min(n, (c + 1) * _CHUNK),
-        )
-
-
-def _interp(values, ok, nodes, U, out, source) -> None:
-    if U.shape[0] >= 2 * _CHUNK:
-        _interp_parallel(values, ok, *nodes, U, out, source)
-    else:
-        _interp_range(values, ok, *nodes, U, out, source, 0, U.shape[0])
+        _pipeline_range(
+            (bt_v, bt_ok, (b0, b1, b2, b3, b4)),
+            (qb_v, qb_ok, (q0, q1, q2, q3, q4)),
+            (la_v, la_ok, (l0, l1, l2, l3, l4)),
+            b_max, log_q_max, U, out, source, c * _CHUNK, min(n, (c + 1) * _CHUNK),
+        )  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -403,6 +448,9 @@ class Tables:
         )
         self._ok = np.ascontiguousarray(dataset["status_landed"].values == Status.LANDED)
         self._nodes = [np.asarray(self.grid.xi, dtype=np.float64), *line_nodes]
+        self._bt = (self._bt_values, self._bt_ok, tuple(self._bt_nodes))
+        self._qb = (self._qb_values, self._qb_ok, tuple(self._qb_nodes))
+        self._land = (self._values, self._ok, tuple(np.ascontiguousarray(x) for x in self._nodes))
         self._log_q_max = math.log(self.grid.axis("Q").values[-1])
 
     def __repr__(self) -> str:
@@ -524,53 +572,15 @@ class Tables:
     def _interpolate(self, U: np.ndarray, parallel: bool) -> tuple[np.ndarray, np.ndarray]:
         """All stages at transformed points ``U`` (n, 5): log Q, log R, log S, k, burst."""
         n = U.shape[0]
-        run = (
-            _interp
-            if parallel
-            else (
-                lambda v, ok, nodes, u, o, s: _interp_range(v, ok, *nodes, u, o, s, 0, u.shape[0])
-            )
-        )
-        V = U.copy()
-        V[:, 0] = 0.0
-        V[:, 4] = 0.0
-        lbt = np.empty((n, 1))
-        s0 = np.empty(n, dtype=np.int8)
-        run(self._bt_values, self._bt_ok, self._bt_nodes, V, lbt, s0)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            cap = np.minimum(np.exp(lbt[:, 0]), self._b_max)
-            eta = np.where(U[:, 4] > 0.0, U[:, 4] / cap, 0.0)
-        # eta > 1: the patch never bursts (a sealed rebound)
-        sealed = ~(eta <= 1.0 + 1e-12)
-        V[:, 4] = np.clip(np.where(sealed, 0.0, eta), 0.0, 1.0)
-        lqb = np.empty((n, 1))
-        s1 = np.empty(n, dtype=np.int8)
-        run(self._qb_values, self._qb_ok, self._qb_nodes, V, lqb, s1)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            xi = (U[:, 0] - lqb[:, 0]) / (self._log_q_max - lqb[:, 0])
-        # NaN: no landing on the line
-        beyond = ~(xi >= 0.0) | (s1 == Source.INVALID) | sealed | (s0 == Source.INVALID)
-        o = np.full((n, len(LOOKUP_VARS)), np.nan)
-        s = np.full(n, Source.BOUNCES, dtype=np.int8)
-        if n == 1:  # the scalar path: no index arrays
-            if not beyond[0]:
-                V[0, 0] = min(max(xi[0], 0.0), 1.0)
-                run(self._values, self._ok, self._nodes, V, o, s)
-                o[:] = _from_smooth(o)
-                s[0] = Source.BOUNCES if s[0] == Source.INVALID else max(s0[0], s1[0], s[0])
-            return o, s
-        keep = np.flatnonzero(~beyond)
-        if keep.size:
-            V = np.ascontiguousarray(V[keep])
-            V[:, 0] = np.clip(xi[keep], 0.0, 1.0)
-            o2 = np.empty((keep.size, len(LOOKUP_VARS)))
-            s2 = np.empty(keep.size, dtype=np.int8)
-            run(self._values, self._ok, self._nodes, V, o2, s2)
-            o[keep] = _from_smooth(o2)
-            s[keep] = np.where(
-                s2 == Source.INVALID, Source.BOUNCES, np.maximum(np.maximum(s0, s1)[keep], s2)
-            )
-        return o, s
+        out = np.empty((n, len(LOOKUP_VARS)))
+        source = np.empty(n, dtype=np.int8)
+        rest = (self._b_max, self._log_q_max, U, out, source)
+        if parallel and n >= 2 * _CHUNK:
+            flat = [x for v, ok, nodes in (self._bt, self._qb, self._land) for x in (v, ok, *nodes)]
+            _pipeline_parallel(*flat, *rest)
+        else:
+            _pipeline_range(self._bt, self._qb, self._land, *rest, 0, n)
+        return out, source
 
     def _lookup_scalar(self, *values: float) -> Lookup | None:
         """One point from Python floats, without array overhead; None to take the long way."""
