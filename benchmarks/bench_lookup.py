@@ -31,7 +31,7 @@ def best_of(fn, repeat: int) -> float:
 def main() -> None:
     t0 = time.perf_counter()
     tables = open_tables()
-    print(f"open_tables (read 12.5 MB, pack): {time.perf_counter() - t0:.2f} s")
+    print(f"open_tables (read and pack the file): {time.perf_counter() - t0:.2f} s")
     rng = np.random.default_rng(0)
     n = 100_000
     pts = {}

@@ -74,8 +74,8 @@ def test_lookup_reproduces_the_landed_table_nodes(tables) -> None:
 
 def test_lookup_accuracy_against_direct_solves(tables) -> None:
     # Off-grid points whose direct solve is a useful bag (5 <= N <= 14, sigma <= 0.5,
-    # T1 <= 3). Measured on 2000 points (README): 95 % interpolated; medians 0.10 % in N,
-    # 0.0003 in sigma, 0.001 in T1; p99 4.1 %, 0.055, 0.067. These bounds are that
+    # T1 <= 3). Measured on 2000 points (README): 97 % interpolated; medians 0.09 % in N,
+    # 0.0002 in sigma, 0.001 in T1; p99 3.3 %, 0.054, 0.035. These bounds are that
     # measurement with a margin for the smaller sample, so a worse table or interpolator
     # fails here (the targets are not yet met: README).
     import sys
@@ -84,7 +84,7 @@ def test_lookup_accuracy_against_direct_solves(tables) -> None:
     from lookup_accuracy import measure
 
     err = measure(tables, 300, seed=5)
-    assert err["valid"].mean() > 0.9
+    assert err["valid"].mean() > 0.93
     assert np.median(err["N"]) < 0.003
     assert np.median(err["sigma"]) < 0.002
     assert np.median(err["T1"]) < 0.005
