@@ -425,32 +425,29 @@ class Tables:
             np.ascontiguousarray(_transform(self.grid, a, self.grid.axis(a).array))
             for a in ("R", "S", "k")
         )
-        line_nodes = [R_nodes, S_nodes, k_nodes, np.ascontiguousarray(self.grid.eta)]
+        eta_nodes = np.ascontiguousarray(self.grid.eta)
+        xi_nodes = np.asarray(self.grid.xi, dtype=np.float64)
+        dummy = np.zeros(1)
+
+        def stage(values: np.ndarray, *nodes: np.ndarray) -> tuple:
+            # (values[..., q], usable cells, axis nodes) as the compiled pipeline takes them
+            values = np.ascontiguousarray(values)
+            ok = np.isfinite(values).all(axis=-1)
+            return values, np.ascontiguousarray(ok), nodes
+
         # stage 0: log of the burst threshold b* over (R, S, k), dummy first and last axes
         lbt = np.log(dataset["burst_threshold_psi"].values.astype(np.float64))
-        self._bt_values = np.ascontiguousarray(lbt[None, ..., None, None])
-        self._bt_ok = np.ascontiguousarray(np.isfinite(self._bt_values[..., 0]))
-        self._bt_nodes = [np.zeros(1), R_nodes, S_nodes, k_nodes, np.zeros(1)]
-        self._b_max = self.grid.axis("burst_psi").values[-1]
+        self._bt = stage(lbt[None, ..., None, None], dummy, R_nodes, S_nodes, k_nodes, dummy)
         # stage 1: log Q of the bounce line over (R, S, k, eta), a dummy first axis
         lqb = np.log(dataset["Q_bounce"].values.astype(np.float64))
-        self._qb_values = np.ascontiguousarray(lqb[None, ..., None])
-        self._qb_ok = np.ascontiguousarray(np.isfinite(self._qb_values[..., 0]))
-        self._qb_nodes = [np.zeros(1), *line_nodes]
-        # stage 2: the landed side over (xi, R, S, k, eta)
-        self._values = np.ascontiguousarray(
-            _to_smooth(
-                np.stack(
-                    [dataset[f"{v}_landed"].values.astype(np.float64) for v in LOOKUP_VARS],
-                    axis=-1,
-                )
-            )
+        self._qb = stage(lqb[None, ..., None], dummy, R_nodes, S_nodes, k_nodes, eta_nodes)
+        # stage 2: the landed side over (xi, R, S, k, eta); only one-stroke landings count
+        landed = np.stack(
+            [dataset[f"{v}_landed"].values.astype(np.float64) for v in LOOKUP_VARS], axis=-1
         )
-        self._ok = np.ascontiguousarray(dataset["status_landed"].values == Status.LANDED)
-        self._nodes = [np.asarray(self.grid.xi, dtype=np.float64), *line_nodes]
-        self._bt = (self._bt_values, self._bt_ok, tuple(self._bt_nodes))
-        self._qb = (self._qb_values, self._qb_ok, tuple(self._qb_nodes))
-        self._land = (self._values, self._ok, tuple(np.ascontiguousarray(x) for x in self._nodes))
+        landed[dataset["status_landed"].values != Status.LANDED] = np.nan
+        self._land = stage(_to_smooth(landed), xi_nodes, R_nodes, S_nodes, k_nodes, eta_nodes)
+        self._b_max = self.grid.axis("burst_psi").values[-1]
         self._log_q_max = math.log(self.grid.axis("Q").values[-1])
 
     def __repr__(self) -> str:
