@@ -262,6 +262,19 @@ def _run_export(args: argparse.Namespace) -> int:
     return 0
 
 
+def _run_chart(args: argparse.Namespace) -> int:
+    from .charts import data_chart
+    from .tables import open_tables
+
+    if args.out.suffix.lower() not in (".png", ".svg"):
+        msg = f"--out {str(args.out)!r}: give a .png or .svg file"
+        raise ValueError(msg)
+    tables = open_tables(args.table)
+    data_chart(tables, args.S, args.k, args.burst_psi, out=args.out)
+    print(f"wrote {args.out}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``airbag`` command."""
     parser = argparse.ArgumentParser(
@@ -357,6 +370,21 @@ def build_parser() -> argparse.ArgumentParser:
     )
     _add_table(p)
     p.set_defaults(func=_run_export)
+
+    p = sub.add_parser(
+        "chart",
+        help="draw a chart (PNG or SVG)",
+        description="Draw the study's data chart for one loading: contours of "
+        "N, sigma and T1 over the (Q, R) plane, the useful-bag region shaded "
+        "and the bounce line marked. Example: "
+        "airbag chart data --S 13.3 --out s13.png",
+    )
+    p.add_argument("kind", choices=["data"], help="chart kind")
+    p.add_argument("--S", type=float, required=True, help=_PARAMS_HELP["S"])
+    _add_point(p, ("k", "burst_psi"))
+    p.add_argument("--out", type=Path, required=True, help="output .png or .svg file")
+    _add_table(p)
+    p.set_defaults(func=_run_chart)
     return parser
 
 

@@ -237,11 +237,12 @@ def _scratch():
 
 
 @njit(cache=True)
-def _pipeline_range(bt, qb, land, b_max, log_q_max, U, out, source, p0, p1):
+def _pipeline_range(bt, qb, land, b_max, log_q_max, U, out, source, log_qb, p0, p1):
     """The three lookup stages for points ``p0:p1`` of ``U`` (log Q, log R, log S, k, burst).
 
     ``bt``, ``qb``, ``land`` are (values, ok, nodes) of the burst threshold, the bounce
-    line and the landed-side table. Codes as :class:`Source`; 4 is "bounces".
+    line and the landed-side table. Codes as :class:`Source`; 4 is "bounces". ``log_qb``
+    receives log Q of the bounce line at each point's (R, S, k, burst) (NaN if none).
     """
     nq = out.shape[1]
     scratch = _scratch()
@@ -260,10 +261,13 @@ def _pipeline_range(bt, qb, land, b_max, log_q_max, U, out, source, p0, p1):
         eta = U[p, 4] / cap if U[p, 4] > 0.0 else 0.0
         beyond = code == 3 or not (eta <= 1.0 + 1e-12)  # eta > 1: the patch never bursts
         xi = 0.0
+        log_qb[p] = np.nan
         if not beyond:
             V[0, 4] = min(max(eta, 0.0), 1.0)
             _interp_range(qb[0], qb[1], qb[2], V, o1, s1, 0, 1, scratch)
             code = max(code, s1[0])
+            if s1[0] != 3:
+                log_qb[p] = o1[0, 0]
             xi = (U[p, 0] - o1[0, 0]) / (log_q_max - o1[0, 0])
             beyond = s1[0] == 3 or not (xi >= 0.0)  # NaN: no landing on the line
         if not beyond:
@@ -292,7 +296,7 @@ def _pipeline_parallel(
     bt_v, bt_ok, b0, b1, b2, b3, b4,
     qb_v, qb_ok, q0, q1, q2, q3, q4,
     la_v, la_ok, l0, l1, l2, l3, l4,
-    b_max, log_q_max, U, out, source,
+    b_max, log_q_max, U, out, source, log_qb,
 ):  # fmt: skip
     # arrays one by one: numba's parallel loops take no nested tuples of arrays
     n = U.shape[0]
@@ -302,7 +306,7 @@ def _pipeline_parallel(
             (bt_v, bt_ok, (b0, b1, b2, b3, b4)),
             (qb_v, qb_ok, (q0, q1, q2, q3, q4)),
             (la_v, la_ok, (l0, l1, l2, l3, l4)),
-            b_max, log_q_max, U, out, source, c * _CHUNK, min(n, (c + 1) * _CHUNK),
+            b_max, log_q_max, U, out, source, log_qb, c * _CHUNK, min(n, (c + 1) * _CHUNK),
         )  # fmt: skip
 
 
@@ -566,12 +570,15 @@ class Tables:
             source=source.reshape(shape),
         )
 
-    def _interpolate(self, U: np.ndarray, parallel: bool) -> tuple[np.ndarray, np.ndarray]:
+    def _interpolate(
+        self, U: np.ndarray, parallel: bool, log_qb: np.ndarray | None = None
+    ) -> tuple[np.ndarray, np.ndarray]:
         """All stages at transformed points ``U`` (n, 5): log Q, log R, log S, k, burst."""
         n = U.shape[0]
         out = np.empty((n, len(LOOKUP_VARS)))
         source = np.empty(n, dtype=np.int8)
-        rest = (self._b_max, self._log_q_max, U, out, source)
+        log_qb = np.empty(n) if log_qb is None else log_qb
+        rest = (self._b_max, self._log_q_max, U, out, source, log_qb)
         if parallel and n >= 2 * _CHUNK:
             flat = [x for v, ok, nodes in (self._bt, self._qb, self._land) for x in (v, ok, *nodes)]
             _pipeline_parallel(*flat, *rest)
@@ -595,6 +602,36 @@ class Tables:
         return Lookup(
             *(np.asarray(o[0, j]) for j in range(len(LOOKUP_VARS))), source=np.asarray(src[0])
         )
+
+    def bounce_line(self, R: Any, S: Any, k: Any = 0.0, burst_psi: Any = 0.0) -> np.ndarray:
+        """Orifice parameter of the bounce line, interpolated from the table.
+
+        Parameters
+        ----------
+        R, S : array_like
+            Height and loading parameters [-]; they broadcast.
+        k : array_like, optional
+            Linear fabric stretch [-].
+        burst_psi : array_like, optional
+            Patch burst pressure, gauge [psi].
+
+        Returns
+        -------
+        ndarray
+            Smallest Q that lands in one stroke (smaller orifices rebound first) [-];
+            the table's smallest Q when all of its orifices land, NaN where none does
+            (e.g. a patch that never bursts).
+        """
+        q_max = self.range("Q")[1]
+        arrays = broadcast_inputs(
+            {"Q": q_max, "R": R, "S": S, "k": k, "burst_psi": burst_psi}, domains=DOMAIN
+        )
+        if not self._inside(arrays).all():
+            self._raise_outside(arrays)
+        U = np.stack([_transform(self.grid, a, arrays[a].ravel()) for a in AXES], axis=-1)
+        log_qb = np.empty(U.shape[0])
+        self._interpolate(np.ascontiguousarray(U), parallel=True, log_qb=log_qb)
+        return np.exp(log_qb).reshape(arrays["Q"].shape)
 
     # --- inversions -------------------------------------------------------------
 

@@ -118,3 +118,22 @@ def test_export_xlsx_round_trip(tmp_path) -> None:
 def test_export_rejects_a_value_not_in_the_table(tmp_path, capsys) -> None:
     assert main(["export", "--out", str(tmp_path / "x"), "--k", "0.3"]) == 2
     assert "`k` = 0.3 is not a table value" in capsys.readouterr().err
+
+
+def test_data_chart(tmp_path, capsys) -> None:
+    pytest.importorskip("matplotlib")
+    from airbag_tables.charts import N_LEVELS, SIGMA_LEVELS, data_chart
+
+    fig = data_chart(open_tables(), 13.3)
+    ax = fig.axes[0]
+    assert "orifice parameter Q" in ax.get_xlabel()
+    assert "bag-height parameter R" in ax.get_ylabel()
+    assert ax.get_xscale() == "log"
+    levels = [tuple(c.levels) for c in ax.collections if hasattr(c, "levels")]
+    assert any(set(lv) <= set(N_LEVELS) and len(lv) > 3 for lv in levels)
+    assert any(set(lv) <= set(SIGMA_LEVELS) and len(lv) > 3 for lv in levels)
+    out = tmp_path / "c.png"
+    assert main(["chart", "data", "--S", "13.3", "--out", str(out)]) == 0
+    assert out.stat().st_size > 10_000
+    assert main(["chart", "data", "--S", "13.3", "--out", str(tmp_path / "c.txt")]) == 2
+    assert "give a .png or .svg file" in capsys.readouterr().err
