@@ -912,7 +912,12 @@ def _polish(
     hi = np.log([tables.range("Q")[1], tables.range("R")[1]])
 
     def resid_table(z: np.ndarray) -> np.ndarray:
-        res = tables.lookup(np.exp(z[0]), np.exp(z[1]), S, k, burst_psi, direct=True)
+        q, r = math.exp(z[0]), math.exp(z[1])
+        res = None
+        if lo[0] <= z[0] <= hi[0] and lo[1] <= z[1] <= hi[1]:
+            res = tables._lookup_scalar(q, r, S, k, burst_psi)  # the fast one-point path
+        if res is None or not res.valid:
+            res = tables.lookup(q, r, S, k, burst_psi, direct=True)
         return np.array([float(res.N) - N_t, float(res.sigma) - s_t])
 
     def resid_solve(z: np.ndarray) -> np.ndarray:
