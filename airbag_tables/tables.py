@@ -144,7 +144,7 @@ def _line_ok(ok, lo, axis, start, m):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=True)
 def _accumulate(values, ok, first, cnt, w, acc):
     """Weighted sum over the stencil; False when a stencil cell is not usable."""
     acc[:] = 0.0
