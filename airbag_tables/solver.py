@@ -590,8 +590,8 @@ def _rejit(dispatcher: Any, bindings: dict[str, Any]) -> Any:
 
 
 @functools.cache
-def _kernels(law: FabricLaw) -> tuple[Any, Any]:
-    """The integrator and batch integrator compiled for a fabric law.
+def _kernels(law: FabricLaw) -> tuple[Any, Any, Any]:
+    """The integrator, batch integrator and retardation compiled for a fabric law.
 
     The tabulated linear law uses the module's own functions, which numba caches on
     disk. Any other law gets a private copy of the model and integrator functions with
@@ -599,13 +599,13 @@ def _kernels(law: FabricLaw) -> tuple[Any, Any]:
     process): the equations stay written once, in :mod:`airbag_tables.model`.
     """
     if law is LINEAR_FABRIC:
-        return integrate, _integrate_batch
+        return integrate, _integrate_batch, retardation
     bindings: dict[str, Any] = {"fabric_area": law.area, "fabric_area_slope": law.slope}
     for func in (model.derivatives, model.retardation, model.residual_energy):
         bindings[func.__name__] = _rejit(func, bindings)
     for func in (_event_value, _eval, _locate, integrate, _integrate_batch):
         bindings[func.__name__] = _rejit(func, bindings)
-    return bindings["integrate"], bindings["_integrate_batch"]
+    return bindings["integrate"], bindings["_integrate_batch"], bindings["retardation"]
 
 
 @dataclass(frozen=True)
@@ -898,7 +898,8 @@ def _history_dataset(
 
     T, P, y, v = hist.T
     on_bag = y <= 1.0
-    ret = np.array([law.area(p, k) * (p - 1.0) * S - 1.0 for p in P])
+    retard = _kernels(law)[2]  # the model's retardation, bound to this fabric law
+    ret = np.array([retard(p, S, k) for p in P])
     ret = np.where(on_bag, ret, -1.0)
     ds = xr.Dataset(
         {
