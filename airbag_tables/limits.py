@@ -50,3 +50,13 @@ MIN_EFFICIENT_LOADING_LB_FT2: float = 100.0
 MAX_RESIDUAL_ENERGY: float = 0.3
 #: Buckling: bag height at most this many diameters [-].
 MAX_HEIGHT_OVER_DIAMETER: float = 1.5
+#: Loadings the study found best [lb/ft^2].
+SWEET_SPOT_LOADING_LB_FT2: tuple[float, float] = (150.0, 200.0)
+#: Energy efficiency ``1 - sigma^2`` above which a target is unrealistic [-].
+MAX_REALISTIC_EFFICIENCY: float = 0.9
+#: Practical range of descent speeds [ft/s].
+DESCENT_SPEED_RANGE_FT_S: tuple[float, float] = (15.0, 30.0)
+#: Wind speed above which the vertical-landing theory is doubtful [ft/s].
+MAX_WIND_FT_S: float = 6.0
+#: Descent-speed rise when 3 of 8 parachutes fail (the study's example) [-].
+PARACHUTE_FAILURE_SPEED_FACTOR: float = 1.2

@@ -41,7 +41,12 @@ from dataclasses import dataclass
 
 from numba import njit
 
-from .constants import AMBIENT_PRESSURE_PSI, CRITICAL_PRESSURE_RATIO, GAMMA
+from .constants import (
+    AMBIENT_PRESSURE_LBF_FT2,
+    AMBIENT_PRESSURE_PSI,
+    CRITICAL_PRESSURE_RATIO,
+    GAMMA,
+)
 
 _INV_GAMMA = 1.0 / GAMMA
 _FLOW_COEF = 2.0 * GAMMA / (GAMMA - 1.0)
@@ -244,6 +249,73 @@ def residual_energy(P1, R, S, k, y1):
     """
     c = 1.0 / (GAMMA - 1.0)
     return R * S * 2.0 * y1 * fabric_area(P1, k) * (1.0 + c * P1 - GAMMA * c * P1**_INV_GAMMA)
+
+
+def energy_efficiency(sigma: float, R: float) -> float:
+    """Energy efficiency of a landing, ``E1 = (1 - sigma^2 + 1.7 R) / (1 + 1.7 R)``.
+
+    The fraction of the load's kinetic and potential energy at touchdown that the bag
+    absorbs (the potential energy of the 0.85 h0 stroke is 1.7 R times the kinetic).
+
+    Parameters
+    ----------
+    sigma : float
+        Ground-impact speed ratio [-].
+    R : float
+        Height parameter [-].
+
+    Returns
+    -------
+    float
+        ``E1`` [-].
+    """
+    return (1.0 - sigma**2 + 1.7 * R) / (1.0 + 1.7 * R)
+
+
+def retardation_efficiency(N: float, sigma: float, R: float) -> float:
+    """Retardation efficiency ``E2 = 1.7 N R / (1 - sigma^2)``; the closer to 1 the better.
+
+    Parameters
+    ----------
+    N : float
+        Peak retardation [g].
+    sigma : float
+        Ground-impact speed ratio [-].
+    R : float
+        Height parameter [-].
+
+    Returns
+    -------
+    float
+        ``E2`` [-]: the peak over the mean retardation a perfect absorber would need.
+    """
+    return 1.7 * N * R / (1.0 - sigma**2)
+
+
+def hoop_tension_lbf_in(P_peak: float, diameter_ft: float, k: float = 0.0) -> float:
+    """Peak fabric hoop tension of a cylindrical bag (no bulging) [lbf/in].
+
+    ``H = (P_peak - 1) p_a D / 24`` with ``p_a`` in lbf/ft^2 and ``D`` in ft; for a
+    stretching bag ``D`` is the stretched diameter ``D0 sqrt(g(P_peak))``. For an
+    inextensible bag ``P_peak - 1 = (N + 1)/S``, which gives the study's
+    ``H = 88 (N + 1) D / S``.
+
+    Parameters
+    ----------
+    P_peak : float
+        Bag pressure ratio at the peak retardation [-].
+    diameter_ft : float
+        Unstretched bag diameter [ft].
+    k : float, optional
+        Linear fabric-law parameter [-].
+
+    Returns
+    -------
+    float
+        Hoop tension per unit height of fabric [lbf/in].
+    """
+    stretched = diameter_ft * math.sqrt(linear_area(P_peak, k))
+    return (P_peak - 1.0) * AMBIENT_PRESSURE_LBF_FT2 * stretched / 24.0
 
 
 def burst_pressure_ratio(burst_psi: float) -> float:

@@ -523,6 +523,7 @@ def _integrate_batch(Q, R, S, k, P_burst, rtol, atol, t_max, max_steps, out_f, o
         out_f[2, j] = res[_T1]
         out_f[3, j] = res[_P1]
         out_f[4, j] = res[_ERES]
+        out_f[5, j] = res[_PPEAK] if st <= 1 else np.nan
         out_i[0, j] = st
         out_i[1, j] = int(res[_BOUNCES])
         out_i[2, j] = 1 if res[_LIFTED] == 1.0 else 0
@@ -634,6 +635,9 @@ class Solution:
         i.e. ``P1 >= 1 + 1/S`` for inextensible fabric).
     T_peak : float
         Time of the peak retardation [-].
+    P_peak : float
+        Bag pressure over ambient at the peak retardation [-] (it sets the peak fabric
+        hoop tension).
     status : Status
         Outcome; ``success`` is true when the load landed.
     n_steps, n_fev : int
@@ -655,6 +659,7 @@ class Solution:
     bounces: int
     lifted: bool
     T_peak: float
+    P_peak: float
     status: Status
     n_steps: int
     n_fev: int
@@ -688,6 +693,7 @@ class Solution:
                 "bounces",
                 "lifted",
                 "T_peak",
+                "P_peak",
                 "n_steps",
                 "n_fev",
             )
@@ -701,8 +707,9 @@ class Solution:
 class Solutions:
     """Results of :func:`solve_many`, numpy arrays of the broadcast input shape.
 
-    Float results (``N``, ``sigma``, ``T1``, ``P1``, ``residual_energy``) are NaN where
-    ``status`` says the load did not land; ``status`` holds :class:`Status` codes.
+    Float results (``N``, ``sigma``, ``T1``, ``P1``, ``residual_energy``, ``P_peak``)
+    are NaN where ``status`` says the load did not land; ``status`` holds
+    :class:`Status` codes.
     """
 
     Q: np.ndarray
@@ -719,6 +726,7 @@ class Solutions:
     lifted: np.ndarray
     status: np.ndarray
     n_steps: np.ndarray
+    P_peak: np.ndarray
 
     @property
     def success(self) -> np.ndarray:
@@ -882,6 +890,7 @@ def solve(
         bounces=int(res[_BOUNCES]),
         lifted=bool(res[_LIFTED] == 1.0),
         T_peak=float(res[_TPEAK]) if landed else np.nan,
+        P_peak=float(res[_PPEAK]) if landed else np.nan,
         status=status,
         n_steps=int(res[_NSTEPS]),
         n_fev=int(res[_NFEV]),
@@ -971,7 +980,7 @@ def solve_many(
     shape = arrays["Q"].shape
     flat = {name: np.ascontiguousarray(a, dtype=np.float64).ravel() for name, a in arrays.items()}
     n = flat["Q"].size
-    out_f = np.empty((5, n))
+    out_f = np.empty((6, n))
     out_i = np.empty((4, n), dtype=np.int64)
     P_burst = burst_pressure_ratio(flat["burst_psi"])
     inputs = (flat["Q"], flat["R"], flat["S"], flat["k"], P_burst)
@@ -988,6 +997,7 @@ def solve_many(
         T1=out_f[2].reshape(shape),
         P1=out_f[3].reshape(shape),
         residual_energy=out_f[4].reshape(shape),
+        P_peak=out_f[5].reshape(shape),
         bounces=out_i[1].reshape(shape).astype(np.int32),
         lifted=out_i[2].reshape(shape).astype(bool),
         status=out_i[0].reshape(shape).astype(np.int8),

@@ -13,8 +13,11 @@ Mass is in pounds (the study's "load of M lb", weight M lbf at g).
 
 from __future__ import annotations
 
+import contextlib
+import functools
 import math
 from dataclasses import dataclass
+from typing import Any
 
 from ._validation import check_scalar
 from .constants import AMBIENT_PRESSURE_LBF_FT2, GAMMA, GRAVITY_FT_S2, SPEED_OF_SOUND_FT_S
@@ -238,4 +241,160 @@ def bag_from_parameters(
         orifice_area_ft2=orifice_area_ft2(Q, base_area_ft2, descent_speed_ft_s),
         height_ft=height_ft(R, descent_speed_ft_s),
         descent_speed_ft_s=descent_speed_ft_s,
+    )
+
+
+#: The unit each physical kind is held in internally (the study's), and its SI unit.
+UNITS: dict[str, dict[str, str]] = {
+    "imperial": {"mass": "lb", "length": "ft", "area": "ft**2", "speed": "ft/s"},
+    "si": {"mass": "kg", "length": "m", "area": "m**2", "speed": "m/s"},
+}
+
+
+@functools.cache
+def _registry() -> Any:
+    import pint
+
+    return pint.UnitRegistry()
+
+
+def check_units_system(units: str) -> str:
+    """Return ``units`` after checking it names a unit system (``imperial`` or ``si``)."""
+    if units not in UNITS:
+        msg = f"`units` must be one of {sorted(UNITS)}, got {units!r}"
+        raise ValueError(msg)
+    return units
+
+
+def to_study_units(
+    name: str,
+    value: Any,
+    kind: str,
+    units: str = "imperial",
+    *,
+    low: float = 0.0,
+    low_open: bool = True,
+) -> float:
+    """A physical input in the study's unit for its kind (lb, ft, ft^2 or ft/s).
+
+    Parameters
+    ----------
+    name : str
+        Argument name, for messages.
+    value : float, str or pint.Quantity
+        A plain number is in the ``units`` system's unit for ``kind``; a string such as
+        ``"2500 lb"`` or ``"8.5 m/s"``, or a pint quantity, carries its own unit.
+    kind : {"mass", "length", "area", "speed"}
+        What the value measures.
+    units : {"imperial", "si"}, optional
+        Unit system of plain numbers.
+    low, low_open : float, bool, optional
+        Allowed range of the value in the study's unit.
+
+    Returns
+    -------
+    float
+        The value in lb, ft, ft^2 or ft/s.
+
+    Raises
+    ------
+    ValueError
+        For unknown units, a unit of the wrong kind, or a value out of range.
+
+    Examples
+    --------
+    >>> round(to_study_units("mass", "1000 kg", "mass"), 2)
+    2204.62
+    >>> to_study_units("descent_speed", 25, "speed")
+    25.0
+    """
+    check_units_system(units)
+    target = UNITS["imperial"][kind]
+    if isinstance(value, str):
+        with contextlib.suppress(ValueError):
+            value = float(value)  # a bare number is in the unit system's unit
+    if isinstance(value, str) or hasattr(value, "dimensionality"):
+        import pint
+
+        ureg = _registry()
+        try:
+            q = ureg.Quantity(value) if isinstance(value, str) else value
+            if not hasattr(q, "to"):
+                raise ValueError
+            x = float(q.to(target).magnitude)
+        except pint.errors.DimensionalityError:
+            msg = f"`{name}` must be a {kind} (e.g. in {target}), got {value!r}"
+            raise ValueError(msg) from None
+        except (pint.errors.UndefinedUnitError, ValueError, TypeError, AttributeError) as e:
+            msg = f"`{name}`: cannot read {value!r} as a {kind} with a unit ({e})"
+            raise ValueError(msg) from None
+        if not (math.isfinite(x) and (x > low if low_open else x >= low)):
+            msg = f"`{name}` must be {'>' if low_open else '>='} {low:g} {target}, got {value!r}"
+            raise ValueError(msg)
+        return x
+    x = check_scalar(name, value, low=low, low_open=low_open)
+    if units == "imperial":
+        return x
+    factor = {"mass": 1.0 / LB, "length": 1.0 / FT, "area": 1.0 / FT**2, "speed": 1.0 / FT}
+    return x * factor[kind]
+
+
+def bag(
+    mass: Any,
+    descent_speed: Any,
+    height: Any,
+    *,
+    diameter: Any = None,
+    base_area: Any = None,
+    orifice_area: Any = None,
+    orifice_diameter: Any = None,
+    orifice_count: int = 1,
+    units: str = "imperial",
+) -> Bag:
+    """A bag from physical quantities with units (strings, pint quantities or numbers).
+
+    Parameters
+    ----------
+    mass : float, str or pint.Quantity
+        Load on this bag [lb, or kg with ``units="si"``].
+    descent_speed : float, str or pint.Quantity
+        Descent speed [ft/s, or m/s].
+    height : float, str or pint.Quantity
+        Initial bag height [ft, or m].
+    diameter, base_area : float, str or pint.Quantity
+        Bag diameter [ft, or m] or base area [ft^2, or m^2] (one of them).
+    orifice_area, orifice_diameter : float, str or pint.Quantity
+        Total orifice area [ft^2, or m^2], or the diameter of each of
+        ``orifice_count`` circular orifices [ft, or m] (one of them).
+    orifice_count : int, optional
+        Number of orifices of ``orifice_diameter``.
+    units : {"imperial", "si"}, optional
+        Unit system of plain numbers.
+
+    Returns
+    -------
+    Bag
+
+    Examples
+    --------
+    >>> b = bag("600 lb", "24 ft/s", "38.5 in", diameter="34 in",
+    ...         orifice_diameter="4.5 in", orifice_count=2)
+    >>> [round(x, 3) for x in parameters(b)]
+    [1.377, 0.179, 22.244]
+    """
+    check_units_system(units)
+
+    def opt(name: str, value: Any, kind: str) -> float | None:
+        return None if value is None else to_study_units(name, value, kind, units)
+
+    d_in = opt("orifice_diameter", orifice_diameter, "length")
+    return bag_imperial(
+        to_study_units("mass", mass, "mass", units),
+        to_study_units("descent_speed", descent_speed, "speed", units),
+        to_study_units("height", height, "length", units),
+        base_area_ft2=opt("base_area", base_area, "area"),
+        diameter_ft=opt("diameter", diameter, "length"),
+        orifice_area_ft2=opt("orifice_area", orifice_area, "area"),
+        orifice_diameter_in=None if d_in is None else d_in / IN,
+        orifice_count=orifice_count,
     )
