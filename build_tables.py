@@ -65,6 +65,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument(
+        "--no-exports",
+        action="store_true",
+        help="do not write the spreadsheet exports (CSV and xlsx of the k = 0, burst = 0 "
+        "charts) into <table>_exports/ beside the table",
+    )
+    p.add_argument(
         "--block-cells",
         type=int,
         default=None,
@@ -105,6 +111,19 @@ def main(argv: Sequence[str] | None = None) -> int:
         )
         return 130
     print(summary.report())
+    if not args.no_exports:
+        from airbag_tables.exports import write_default_exports
+        from airbag_tables.tables import open_tables
+
+        try:
+            folder, files = write_default_exports(open_tables(summary.path))
+        except (OSError, ValueError) as exc:
+            print(f"build_tables: error: exports: {exc}", file=sys.stderr)
+            return 2
+        if files:
+            print(f"exports    {folder} ({len(files)} files)")
+        else:
+            print(f"exports    {folder}: up to date")
     return 0
 
 

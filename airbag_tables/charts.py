@@ -1,8 +1,17 @@
-"""Charts of the database (matplotlib, imported only here).
+"""Charts (matplotlib, imported only here), PNG or SVG by the file suffix.
 
-:func:`data_chart` draws the study's data chart for one loading S (and fabric stretch k
-and patch burst pressure): contours of N, sigma and T1 over the (Q, R) plane, the
-useful-bag region shaded and the bounce line marked.
+* :func:`data_chart`: the study's data chart for one loading S (and fabric stretch k
+  and patch burst pressure): contours of N, sigma and T1 over the (Q, R) plane, the
+  useful-bag region shaded and the bounce line marked.
+* :func:`useful_regions_chart`: the useful-bag regions of several S overlaid.
+* :func:`orifice_chart`: N, sigma and T1 against Q at fixed R and S.
+* :func:`sensitivity_chart`: N and sigma contours over load x descent speed.
+* :func:`residual_energy_chart`: the residual-energy 30 % curves.
+* :func:`height_speed_chart`: bag height against descent speed for constant R.
+* :func:`max_load_chart`: largest load per bag against diameter at 350 lb/ft^2.
+* :func:`history_chart`: the time history of one landing.
+
+Every function returns the figure and writes it when ``out`` is given.
 """
 
 from __future__ import annotations
@@ -15,12 +24,35 @@ import numpy as np
 from .limits import USEFUL
 
 if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    from .solver import Solution
+    from .studies import OrificeStudy, ResidualEnergyCurves, Sensitivity
     from .tables import Tables
 
 #: Contour levels of the data chart.
 N_LEVELS: tuple[float, ...] = (3, 4, 5, 6, 8, 10, 12, 14, 17, 20)
 SIGMA_LEVELS: tuple[float, ...] = (0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8)
 T1_LEVELS: tuple[float, ...] = (1.0, 1.5, 2.0, 3.0)
+
+
+def _pyplot() -> Any:
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _save(fig: Any, out: str | Path | None) -> Any:
+    if out is not None:
+        suffix = Path(out).suffix.lower()
+        if suffix not in (".png", ".svg"):
+            msg = f"`out` must be a .png or .svg file, got {str(out)!r}"
+            raise ValueError(msg)
+        fig.savefig(out, dpi=130)
+    return fig
 
 
 def data_chart(
@@ -55,11 +87,7 @@ def data_chart(
         With one axes; contour sets for N, sigma and T1 at :data:`N_LEVELS`,
         :data:`SIGMA_LEVELS` and :data:`T1_LEVELS`.
     """
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
-
+    plt = _pyplot()
     q_lo, q_hi = tables.range("Q")
     r_lo, r_hi = tables.range("R")
     Q = np.geomspace(q_lo, q_hi, resolution)
@@ -115,6 +143,353 @@ def data_chart(
     )
     ax.set_xlim(q_lo, q_hi)
     ax.set_ylim(r_lo, r_hi)
-    if out is not None:
-        fig.savefig(out, dpi=130)
-    return fig
+    return _save(fig, out)
+
+
+#: The study's six loadings, the default of :func:`useful_regions_chart`.
+STUDY_LOADINGS: tuple[float, ...] = (3.0, 6.0, 10.0, 15.0, 20.0, 30.0)
+
+
+def useful_regions_chart(
+    tables: Tables,
+    S: Sequence[float] = STUDY_LOADINGS,
+    k: float = 0.0,
+    burst_psi: float = 0.0,
+    *,
+    resolution: int = 160,
+    out: str | Path | None = None,
+) -> Any:
+    """The useful-bag regions of several loadings overlaid on the (Q, R) plane.
+
+    Parameters
+    ----------
+    tables : Tables
+        An opened table.
+    S : sequence of float, optional
+        Loading parameters [-]; the study's six by default.
+    k, burst_psi : float, optional
+        Fabric stretch [-] and patch burst pressure [psi].
+    resolution : int, optional
+        Lookup points along each axis.
+    out : path, optional
+        Write the figure there.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One filled region and outline per S.
+    """
+    plt = _pyplot()
+    from matplotlib.patches import Patch
+
+    Q = np.geomspace(*tables.range("Q"), resolution)
+    R = np.geomspace(*tables.range("R"), resolution)
+    QQ, RR = np.meshgrid(Q, R)
+    fig, ax = plt.subplots(figsize=(9.5, 6.4), constrained_layout=True)
+    colors = plt.cm.viridis(np.linspace(0.0, 0.9, len(S)))
+    handles = []
+    for s, c in zip(S, colors, strict=True):
+        useful = tables.lookup(QQ, RR, s, k, burst_psi).useful.astype(float)
+        if useful.any():
+            ax.contourf(QQ, RR, useful, levels=[0.5, 1.5], colors=[c], alpha=0.25)
+            ax.contour(QQ, RR, useful, levels=[0.5], colors=[c], linewidths=1.6)
+        handles.append(Patch(facecolor=c, alpha=0.5, edgecolor=c, label=f"S = {s:g}"))
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("orifice parameter Q [-]")
+    ax.set_ylabel("bag-height parameter R [-]")
+    ax.set_title(
+        f"Useful bags ({USEFUL.N_min:g} ≤ N ≤ {USEFUL.N_max:g}, sigma ≤ {USEFUL.sigma_max:g}, "
+        f"T1 ≤ {USEFUL.T1_max:g}), k = {k:g}, burst {burst_psi:g} psi"
+    )
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=9)
+    ax.set_xlim(Q[0], Q[-1])
+    ax.set_ylim(R[0], R[-1])
+    return _save(fig, out)
+
+
+def orifice_chart(study: OrificeStudy, *, out: str | Path | None = None) -> Any:
+    """N, sigma and T1 against Q at fixed R and S (:func:`airbag_tables.orifice_study`).
+
+    Parameters
+    ----------
+    study : OrificeStudy
+        The solved variation.
+    out : path, optional
+        Write the figure there.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Three axes sharing the Q axis; the bouncing region and the useful range shaded.
+    """
+    plt = _pyplot()
+    fig, axes = plt.subplots(3, 1, figsize=(8.5, 8.0), sharex=True, constrained_layout=True)
+    limits = {
+        "N": (USEFUL.N_min, USEFUL.N_max),
+        "sigma": (None, USEFUL.sigma_max),
+        "T1": (None, USEFUL.T1_max),
+    }
+    labels = {
+        "N": "peak retardation N [g]",
+        "sigma": "impact speed ratio sigma [-]",
+        "T1": "compression time T1 [-]",
+    }
+    ur = study.useful_range
+    for ax, name in zip(axes, ("N", "sigma", "T1"), strict=True):
+        y = getattr(study, name)
+        ax.plot(study.Q, y, color="k", lw=1.5)
+        if np.isfinite(study.Q_bounce):
+            ax.axvspan(study.Q[0], study.Q_bounce, color="#eeeeee", label="rebounds before landing")
+            ax.axvline(study.Q_bounce, color="k", lw=1.0, ls="--", label="bounce line")
+        if ur is not None:
+            ax.axvspan(*ur, color="#d8ecd0", label="useful bags")
+        for v in limits[name]:
+            if v is not None:
+                ax.axhline(v, color="tab:red", lw=0.8, ls=":")
+        ax.set_ylabel(labels[name])
+        ax.grid(True, which="both", alpha=0.3)
+    axes[2].set_yscale("log")
+    axes[2].set_xscale("log")
+    axes[2].set_xlabel("orifice parameter Q [-]")
+    axes[0].legend(loc="upper right", fontsize=8)
+    axes[0].set_title(
+        f"Variation of Q at R = {study.R:g}, S = {study.S:g}, k = {study.k:g}, "
+        f"burst {study.burst_psi:g} psi (dotted: useful-bag limits)"
+    )
+    return _save(fig, out)
+
+
+def sensitivity_chart(sens: Sensitivity, *, out: str | Path | None = None) -> Any:
+    """Contours of N and sigma over load x descent speed for one bag.
+
+    Parameters
+    ----------
+    sens : Sensitivity
+        The result of :func:`airbag_tables.sensitivity`.
+    out : path, optional
+        Write the figure there.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two axes: N [g] and sigma [-] against speed factor (x) and load factor (y).
+    """
+    plt = _pyplot()
+    fig, axes = plt.subplots(1, 2, figsize=(11.0, 5.0), constrained_layout=True)
+    U, M = np.meshgrid(sens.speed_factor, sens.load_factor)
+    b = sens.bag
+    for ax, values, title, fmt in (
+        (axes[0], sens.N, "peak retardation N [g]", "%.1f"),
+        (axes[1], sens.sigma, "impact speed ratio sigma [-]", "%.2f"),
+    ):
+        cf = ax.contourf(U, M, values, levels=12, cmap="viridis")
+        cs = ax.contour(U, M, values, levels=cf.levels, colors="k", linewidths=0.6)
+        ax.clabel(cs, fmt=fmt, fontsize=7)
+        ax.plot([1.0], [1.0], marker="+", color="w", ms=12, mew=2)
+        ax.set_xlabel(f"descent speed / {b.descent_speed_ft_s:.3g} ft/s [-]")
+        ax.set_ylabel(f"load / {b.mass_lb:.4g} lb [-]")
+        ax.set_title(title)
+    fig.suptitle(
+        f"Sensitivity of one bag: D = {b.diameter_ft:.3g} ft, h0 = {b.height_ft:.3g} ft, "
+        f"orifice {b.orifice_area_ft2 * 144:.3g} in^2 (+: nominal)"
+    )
+    return _save(fig, out)
+
+
+def residual_energy_chart(curves: ResidualEnergyCurves, *, out: str | Path | None = None) -> Any:
+    """The residual-energy curves: largest R against S, one line per N.
+
+    Parameters
+    ----------
+    curves : ResidualEnergyCurves
+        The result of :func:`airbag_tables.residual_energy_curves`.
+    out : path, optional
+        Write the figure there.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Solid lines: computed impact pressure; dashed: the study's estimate.
+    """
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(9.0, 6.0), constrained_layout=True)
+    colors = plt.cm.plasma(np.linspace(0.0, 0.85, curves.N.size))
+    for j, (n, c) in enumerate(zip(curves.N, colors, strict=True)):
+        ax.plot(curves.S, curves.R_max_study[:, j], color=c, ls="--", lw=1.0)
+        r = np.where(np.isinf(curves.R_max[:, j]), np.nan, curves.R_max[:, j])
+        ax.plot(curves.S, r, color=c, lw=2.0, marker="o", ms=3, label=f"N = {n:g} g")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("bag-loading parameter S [-]")
+    ax.set_ylabel(f"largest R with residual energy ≤ {curves.limit:g} [-]")
+    ax.set_title(
+        f"Residual-energy {curves.limit:.0%} curves, k = {curves.k:g}, burst "
+        f"{curves.burst_psi:g} psi\nsolid: computed impact pressure (absent where the limit "
+        "does not bind); dashed: the study's estimate P1 = peak pressure",
+        fontsize=10,
+    )
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
+    return _save(fig, out)
+
+
+def height_speed_chart(
+    R: Sequence[float] = (0.05, 0.1, 0.15, 0.2, 0.3, 0.4),
+    speed_range_ft_s: tuple[float, float] = (10.0, 40.0),
+    *,
+    out: str | Path | None = None,
+) -> Any:
+    """Bag height against descent speed for lines of constant R (``h0 = R u0^2 / g``).
+
+    Parameters
+    ----------
+    R : sequence of float, optional
+        Height parameters [-].
+    speed_range_ft_s : (float, float), optional
+        Descent speeds plotted [ft/s].
+    out : path, optional
+        Write the figure there.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Height in ft (m on the right axis) against speed in ft/s (m/s on top).
+    """
+    from .limits import DESCENT_SPEED_RANGE_FT_S
+    from .units import FT, height_ft
+
+    plt = _pyplot()
+    u = np.linspace(*speed_range_ft_s, 200)
+    fig, ax = plt.subplots(figsize=(8.5, 5.8), constrained_layout=True)
+    ax.axvspan(*DESCENT_SPEED_RANGE_FT_S, color="#d8ecd0", label="practical descent speeds")
+    for r in R:
+        h = np.array([height_ft(r, x) for x in u])
+        ax.plot(u, h, lw=1.6, label=f"R = {r:g}")
+    ax.set_xlabel("descent speed u0 [ft/s]")
+    ax.set_ylabel("bag height h0 [ft]")
+    ax.set_title("Bag height for constant R: h0 = R u0² / g (height goes as u0²)")
+    ax.secondary_xaxis("top", functions=(lambda x: x * FT, lambda x: x / FT)).set_xlabel(
+        "descent speed [m/s]"
+    )
+    ax.secondary_yaxis("right", functions=(lambda y: y * FT, lambda y: y / FT)).set_ylabel(
+        "bag height [m]"
+    )
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="upper left", fontsize=8)
+    ax.set_xlim(*speed_range_ft_s)
+    ax.set_ylim(0, None)
+    return _save(fig, out)
+
+
+def max_load_chart(
+    diameter_range_ft: tuple[float, float] = (1.0, 8.0),
+    *,
+    out: str | Path | None = None,
+) -> Any:
+    """Largest load per bag against bag diameter at the 350 lb/ft^2 loading limit.
+
+    Parameters
+    ----------
+    diameter_range_ft : (float, float), optional
+        Bag diameters plotted [ft].
+    out : path, optional
+        Write the figure there.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Load in lb (kg on the right axis) against diameter in ft (m on top); the
+        100 lb/ft^2 and 150-200 lb/ft^2 lines for reference.
+    """
+    from .limits import (
+        MAX_LOADING_LB_FT2,
+        MIN_EFFICIENT_LOADING_LB_FT2,
+        SWEET_SPOT_LOADING_LB_FT2,
+    )
+    from .units import FT, LB, circle_area
+
+    plt = _pyplot()
+    D = np.linspace(*diameter_range_ft, 200)
+    B = circle_area(D)
+    fig, ax = plt.subplots(figsize=(8.5, 5.8), constrained_layout=True)
+    lo, hi = SWEET_SPOT_LOADING_LB_FT2
+    ax.fill_between(D, lo * B, hi * B, color="#d8ecd0", label=f"{lo:g}-{hi:g} lb/ft² (best)")
+    ax.plot(
+        D,
+        MAX_LOADING_LB_FT2 * B,
+        color="k",
+        lw=2.0,
+        label=f"{MAX_LOADING_LB_FT2:g} lb/ft² (largest practical)",
+    )
+    ax.plot(
+        D,
+        MIN_EFFICIENT_LOADING_LB_FT2 * B,
+        color="k",
+        lw=1.0,
+        ls="--",
+        label=f"{MIN_EFFICIENT_LOADING_LB_FT2:g} lb/ft² (below: inefficient)",
+    )
+    ax.set_xlabel("bag diameter D [ft]")
+    ax.set_ylabel("load per bag [lb]")
+    ax.set_title(f"Largest load per bag at {MAX_LOADING_LB_FT2:g} lb/ft² of base area")
+    ax.secondary_xaxis("top", functions=(lambda x: x * FT, lambda x: x / FT)).set_xlabel(
+        "bag diameter [m]"
+    )
+    ax.secondary_yaxis("right", functions=(lambda y: y * LB, lambda y: y / LB)).set_ylabel(
+        "load per bag [kg]"
+    )
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="upper left", fontsize=9)
+    ax.set_xlim(*diameter_range_ft)
+    ax.set_ylim(0, None)
+    return _save(fig, out)
+
+
+def history_chart(solution: Solution, *, out: str | Path | None = None) -> Any:
+    """The time history of one landing: pressure, height, speed and retardation.
+
+    Parameters
+    ----------
+    solution : Solution
+        A result of :func:`airbag_tables.solve` with ``history=True``.
+    out : path, optional
+        Write the figure there.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Four axes against non-dimensional time T, with the peak and the impact marked.
+    """
+    if solution.history is None:
+        msg = "`solution` has no time history; solve with history=True"
+        raise ValueError(msg)
+    plt = _pyplot()
+    h = solution.history
+    T = h["T"].values
+    fig, axes = plt.subplots(4, 1, figsize=(8.5, 9.0), sharex=True, constrained_layout=True)
+    rows = (
+        ("P", "bag pressure P = p/p_a [-]"),
+        ("y", "bag height y = h/h0 [-]"),
+        ("dydT", "load speed dy/dT [-]"),
+        ("retardation", "retardation [g]"),
+    )
+    for ax, (name, label) in zip(axes, rows, strict=True):
+        ax.plot(T, h[name].values, color="k", lw=1.4, marker=".", ms=3)
+        ax.set_ylabel(label, fontsize=9)
+        ax.grid(True, alpha=0.3)
+        if np.isfinite(solution.T_peak):
+            ax.axvline(solution.T_peak, color="tab:red", lw=0.8, ls="--")
+        if solution.success:
+            ax.axvline(solution.T1, color="tab:blue", lw=0.8, ls=":")
+    from .constants import GROUND_HEIGHT_RATIO
+
+    axes[1].axhline(GROUND_HEIGHT_RATIO, color="tab:blue", lw=0.8)
+    axes[3].set_xlabel("time T = u0 t / h0 [-]  (dashed: peak retardation; dotted: impact)")
+    axes[0].set_title(
+        f"Landing of Q = {solution.Q:g}, R = {solution.R:g}, S = {solution.S:g}, "
+        f"k = {solution.k:g}, burst {solution.burst_psi:g} psi: {solution.status.name}, "
+        f"N = {solution.N:.2f} g, sigma = {solution.sigma:.3f}",
+        fontsize=9,
+    )
+    return _save(fig, out)

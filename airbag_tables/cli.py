@@ -262,17 +262,225 @@ def _run_export(args: argparse.Namespace) -> int:
     return 0
 
 
-def _run_chart(args: argparse.Namespace) -> int:
-    from .charts import data_chart
+def _print_result(args: argparse.Namespace, result: Any) -> None:
+    print(json.dumps(result.to_dict(), indent=2) if args.json else str(result))
+
+
+def _bag_from_args(args: argparse.Namespace) -> Any:
+    from .units import bag
+
+    return bag(
+        args.mass,
+        args.descent_speed,
+        args.height,
+        diameter=args.diameter,
+        base_area=args.base_area,
+        orifice_area=args.orifice_area,
+        orifice_diameter=args.orifice_diameter,
+        orifice_count=args.orifice_count,
+        units=args.units,
+    )
+
+
+def _run_design(args: argparse.Namespace) -> int:
+    from .design import design
     from .tables import open_tables
 
-    if args.out.suffix.lower() not in (".png", ".svg"):
-        msg = f"--out {str(args.out)!r}: give a .png or .svg file"
+    result = design(
+        args.mass,
+        args.base_length,
+        args.base_width,
+        args.descent_speed,
+        args.max_retardation,
+        args.max_impact_speed,
+        units=args.units,
+        k=args.k,
+        alternative_k=None if args.no_alternative else args.alternative_k,
+        burst_psi=args.burst_psi,
+        max_bags=args.max_bags,
+        wind_speed=args.wind_speed,
+        tables=open_tables(args.table),
+    )
+    _print_result(args, result)
+    return 0 if result.recommended is not None else 4
+
+
+def _run_sensitivity(args: argparse.Namespace) -> int:
+    from .studies import sensitivity
+
+    result = sensitivity(
+        _bag_from_args(args), k=args.k, burst_psi=args.burst_psi, spread=args.spread, num=args.num
+    )
+    _print_result(args, result)
+    return 0
+
+
+def _run_risk(args: argparse.Namespace) -> int:
+    from .studies import landing_risk
+    from .units import to_study_units
+
+    def normal(flag: str, mean: str, sd: str | None, kind: str) -> Any:
+        if sd is None:
+            return None  # the bag's own value
+        return (
+            to_study_units(flag, mean, kind, args.units),
+            to_study_units(f"{flag}-sd", sd, kind, args.units, low_open=False),
+        )
+
+    bag = _bag_from_args(args)
+    result = landing_risk(
+        bag,
+        max_retardation_g=args.max_retardation,
+        max_impact_speed=to_study_units(
+            "max-impact-speed", args.max_impact_speed, "speed", args.units
+        ),
+        descent_speed=normal("descent-speed", args.descent_speed, args.speed_sd, "speed"),
+        mass=normal("mass", args.mass, args.mass_sd, "mass"),
+        parachute_failure_probability=args.failure_probability,
+        failure_speed_factor=args.failure_speed_factor,
+        samples=args.samples,
+        seed=args.seed,
+        k=args.k,
+        burst_psi=args.burst_psi,
+    )
+    _print_result(args, result)
+    return 0
+
+
+def _run_standard_bag(args: argparse.Namespace) -> int:
+    from .studies import standard_bag
+    from .tables import open_tables
+
+    result = standard_bag(
+        args.descent_speed,
+        args.diameter,
+        args.N,
+        args.sigma_max,
+        height=args.height,
+        k=args.k,
+        burst_psi=args.burst_psi,
+        units=args.units,
+        max_bags=args.max_bags,
+        num=args.num,
+        tables=open_tables(args.table),
+    )
+    _print_result(args, result)
+    return 0
+
+
+def _run_orifice_study(args: argparse.Namespace) -> int:
+    from .studies import orifice_study
+
+    result = orifice_study(args.R, args.S, args.k, args.burst_psi, num=args.num)
+    _print_result(args, result)
+    return 0
+
+
+def _run_residual_energy(args: argparse.Namespace) -> int:
+    from .studies import residual_energy_curves
+    from .tables import open_tables
+
+    result = residual_energy_curves(
+        args.S_values,
+        args.N_values,
+        k=args.k,
+        burst_psi=args.burst_psi,
+        tables=open_tables(args.table),
+    )
+    _print_result(args, result)
+    return 0
+
+
+def _check_out(path: Path) -> None:
+    if path.suffix.lower() not in (".png", ".svg"):
+        msg = f"--out {str(path)!r}: give a .png or .svg file"
         raise ValueError(msg)
-    tables = open_tables(args.table)
-    data_chart(tables, args.S, args.k, args.burst_psi, out=args.out)
+
+
+def _run_chart(args: argparse.Namespace) -> int:
+    from . import charts
+
+    _check_out(args.out)
+    kind = args.kind
+    if kind in ("data", "useful", "residual-energy"):
+        from .tables import open_tables
+
+        tables = open_tables(args.table)
+    if kind == "data":
+        charts.data_chart(tables, args.S, args.k, args.burst_psi, out=args.out)
+    elif kind == "useful":
+        charts.useful_regions_chart(tables, args.S_values, args.k, args.burst_psi, out=args.out)
+    elif kind == "orifice":
+        from .studies import orifice_study
+
+        study = orifice_study(args.R, args.S, args.k, args.burst_psi, num=args.num)
+        charts.orifice_chart(study, out=args.out)
+    elif kind == "sensitivity":
+        from .studies import sensitivity
+
+        sens = sensitivity(
+            _bag_from_args(args),
+            k=args.k,
+            burst_psi=args.burst_psi,
+            spread=args.spread,
+            num=args.num,
+        )
+        charts.sensitivity_chart(sens, out=args.out)
+    elif kind == "residual-energy":
+        from .studies import residual_energy_curves
+
+        curves = residual_energy_curves(
+            args.S_values, args.N_values, k=args.k, burst_psi=args.burst_psi, tables=tables
+        )
+        charts.residual_energy_chart(curves, out=args.out)
+    elif kind == "height-speed":
+        charts.height_speed_chart(args.R_values, out=args.out)
+    elif kind == "max-load":
+        charts.max_load_chart(out=args.out)
+    elif kind == "history":
+        from .solver import solve
+
+        sol = solve(args.Q, args.R, args.S, k=args.k, burst_psi=args.burst_psi, history=True)
+        charts.history_chart(sol, out=args.out)
     print(f"wrote {args.out}")
     return 0
+
+
+_UNITS_HELP = (
+    "unit system of plain numbers: imperial (lb, ft, ft/s) or si (kg, m, m/s); a value "
+    'with a unit in the text, e.g. "2500 lb" or "8.5 m/s", is read in its own unit '
+    "(default imperial)"
+)
+
+
+def _add_units(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--units", choices=["imperial", "si"], default="imperial", help=_UNITS_HELP)
+
+
+def _add_bag(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--mass", required=True, help='load on the bag [lb or kg], e.g. "600 lb"')
+    p.add_argument(
+        "--descent-speed", required=True, help='descent speed [ft/s or m/s], e.g. "24 ft/s"'
+    )
+    p.add_argument("--height", required=True, help='bag height h0 [ft or m], e.g. "38.5 in"')
+    g = p.add_mutually_exclusive_group(required=True)
+    g.add_argument("--diameter", help='bag diameter [ft or m], e.g. "34 in"')
+    g.add_argument("--base-area", help="bag base area [ft^2 or m^2]")
+    g = p.add_mutually_exclusive_group(required=True)
+    g.add_argument("--orifice-area", help='total orifice area [ft^2 or m^2], e.g. "32 in^2"')
+    g.add_argument("--orifice-diameter", help='diameter of each orifice [ft or m], e.g. "4.5 in"')
+    p.add_argument(
+        "--orifice-count", type=int, default=1, help="number of orifices of --orifice-diameter"
+    )
+    _add_units(p)
+
+
+def _floats(text: str) -> list[float]:
+    try:
+        return [float(x) for x in text.split(",") if x.strip()]
+    except ValueError:
+        msg = f"expected comma-separated numbers, got {text!r}"
+        raise argparse.ArgumentTypeError(msg) from None
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -372,19 +580,224 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_run_export)
 
     p = sub.add_parser(
+        "design",
+        help="design a system of bags for a load (the study's method)",
+        description="Enumerate systems of identical bags in rows x columns under the "
+        "base, choose each bag's height and orifice from the tables, reject those the "
+        "study would (loading above 350 lb/ft^2, height above 1.5 D, residual energy "
+        "above 0.3, limits not met) and recommend one, with the extensible-fabric "
+        "alternative. Exit code 4 when no system is acceptable. Example: airbag design "
+        '--mass "2500 lb" --base-length "8 ft" --base-width "6 ft" '
+        '--descent-speed "25 ft/s" --max-retardation 10 --max-impact-speed "10 ft/s"',
+    )
+    p.add_argument("--mass", required=True, help='load [lb or kg], e.g. "2500 lb"')
+    p.add_argument("--base-length", required=True, help="base rectangle length [ft or m]")
+    p.add_argument("--base-width", required=True, help="base rectangle width [ft or m]")
+    p.add_argument("--descent-speed", required=True, help="descent speed [ft/s or m/s]")
+    p.add_argument(
+        "--max-retardation", type=float, required=True, help="allowed peak retardation [g]"
+    )
+    p.add_argument(
+        "--max-impact-speed", required=True, help="allowed ground-impact speed [ft/s or m/s]"
+    )
+    p.add_argument("--k", type=float, default=0.0, help="fabric stretch of the design [-] (0)")
+    p.add_argument(
+        "--alternative-k",
+        type=float,
+        default=0.25,
+        help="fabric stretch of the alternative design [-] (default 0.25)",
+    )
+    p.add_argument("--no-alternative", action="store_true", help="no alternative fabric")
+    p.add_argument("--burst-psi", type=float, default=0.0, help=_PARAMS_HELP["burst_psi"])
+    p.add_argument("--max-bags", type=int, default=12, help="most bags considered (12)")
+    p.add_argument("--wind-speed", default=None, help="expected wind [ft/s or m/s]")
+    _add_units(p)
+    _add_table(p)
+    _add_json(p)
+    p.set_defaults(func=_run_design)
+
+    p = sub.add_parser(
+        "sensitivity",
+        help="N and sigma of one bag over load and descent speed +-20 %%",
+        description="Solve one physical bag with its load and descent speed each varied "
+        '(the study\'s sensitivity figures). Example: airbag sensitivity --mass "600 lb" '
+        '--descent-speed "24 ft/s" --height "38.5 in" --diameter "34 in" '
+        '--orifice-diameter "4.5 in" --orifice-count 2',
+    )
+    _add_bag(p)
+    _add_point(p, ("k", "burst_psi"))
+    p.add_argument("--spread", type=float, default=0.2, help="largest relative change (0.2)")
+    p.add_argument("--num", type=int, default=9, help="points along each axis (9)")
+    _add_json(p)
+    p.set_defaults(func=_run_sensitivity)
+
+    p = sub.add_parser(
+        "risk",
+        help="probability of exceeding the limits (Monte Carlo)",
+        description="Monte Carlo on the solver: normal descent speed and load around the "
+        "bag's values, and an optional parachute-failure case. Example: airbag risk "
+        '--mass "600 lb" --descent-speed "24 ft/s" --height "38.5 in" --diameter '
+        '"34 in" --orifice-diameter "4.5 in" --orifice-count 2 --speed-sd "2 ft/s" '
+        "--max-retardation 9 --max-impact-speed 8",
+    )
+    _add_bag(p)
+    _add_point(p, ("k", "burst_psi"))
+    p.add_argument("--max-retardation", type=float, required=True, help="limit on N [g]")
+    p.add_argument("--max-impact-speed", required=True, help="limit on impact speed [ft/s or m/s]")
+    p.add_argument(
+        "--speed-sd",
+        default=None,
+        help='standard deviation of the descent speed [ft/s or m/s], e.g. "2 ft/s"',
+    )
+    p.add_argument(
+        "--mass-sd", default=None, help='standard deviation of the load [lb or kg], e.g. "30 lb"'
+    )
+    p.add_argument(
+        "--failure-probability", type=float, default=0.0, help="chance of the failure case [-]"
+    )
+    p.add_argument(
+        "--failure-speed-factor",
+        type=float,
+        default=1.2,
+        help="descent-speed factor of the failure case (1.2: 3 of 8 parachutes lost)",
+    )
+    p.add_argument("--samples", type=int, default=20000, help="sample size (20000)")
+    p.add_argument("--seed", type=int, default=0, help="random seed (0)")
+    _add_json(p)
+    p.set_defaults(func=_run_risk)
+
+    p = sub.add_parser(
+        "standard-bag",
+        help="one bag with an adjustable orifice for a band of loads",
+        description="Find the bag height that, with the orifice adjusted for the target "
+        "N, serves the widest band of loads at 100 to 350 lb/ft^2; print the orifice "
+        "schedule, its power-law fit and the loads covered by 1 to 12 bags. Example: "
+        'airbag standard-bag --descent-speed "25 ft/s" --diameter "3 ft" --N 8',
+    )
+    p.add_argument("--descent-speed", required=True, help="descent speed [ft/s or m/s]")
+    p.add_argument("--diameter", required=True, help="bag diameter [ft or m]")
+    p.add_argument("--N", type=float, required=True, help="target peak retardation [g]")
+    p.add_argument("--sigma-max", type=float, default=0.5, help="largest sigma [-] (0.5)")
+    p.add_argument("--height", default=None, help="fix the bag height [ft or m]")
+    _add_point(p, ("k", "burst_psi"))
+    p.add_argument("--max-bags", type=int, default=12, help="rows of the coverage table")
+    p.add_argument("--num", type=int, default=15, help="loads reported across the band")
+    _add_units(p)
+    _add_table(p)
+    _add_json(p)
+    p.set_defaults(func=_run_standard_bag)
+
+    p = sub.add_parser(
+        "orifice-study",
+        help="N, sigma and T1 against Q at fixed R and S",
+        description="Vary the orifice parameter alone (direct solves), with the useful "
+        "range and the bounce line. Example: airbag orifice-study --R 0.2 --S 15",
+    )
+    _add_point(p, ("R", "S", "k", "burst_psi"))
+    p.add_argument("--num", type=int, default=40, help="Q values (40)")
+    _add_json(p)
+    p.set_defaults(func=_run_orifice_study)
+
+    p = sub.add_parser(
+        "residual-energy",
+        help="largest R with residual energy below 0.3, over S and N",
+        description="The residual-energy 30 %% curves, computed and as the study "
+        "estimated them. Example: airbag residual-energy --S-values 3,6,10 --N-values 6,8,10",
+    )
+    p.add_argument("--S-values", type=_floats, default=None, help="loadings, e.g. 3,6,10 [-]")
+    p.add_argument("--N-values", type=_floats, default=None, help="peak retardations [g]")
+    _add_point(p, ("k", "burst_psi"))
+    _add_table(p)
+    _add_json(p)
+    p.set_defaults(func=_run_residual_energy)
+
+    p = sub.add_parser(
         "chart",
         help="draw a chart (PNG or SVG)",
-        description="Draw the study's data chart for one loading: contours of "
-        "N, sigma and T1 over the (Q, R) plane, the useful-bag region shaded "
-        "and the bounce line marked. Example: "
+        description="Draw one of the charts; see airbag chart KIND --help. Example: "
         "airbag chart data --S 13.3 --out s13.png",
     )
-    p.add_argument("kind", choices=["data"], help="chart kind")
-    p.add_argument("--S", type=float, required=True, help=_PARAMS_HELP["S"])
-    _add_point(p, ("k", "burst_psi"))
-    p.add_argument("--out", type=Path, required=True, help="output .png or .svg file")
-    _add_table(p)
-    p.set_defaults(func=_run_chart)
+    kinds = p.add_subparsers(dest="kind", required=True)
+
+    def chart(name: str, help_: str, example: str) -> argparse.ArgumentParser:
+        c = kinds.add_parser(name, help=help_, description=f"{help_}. Example: {example}")
+        c.add_argument("--out", type=Path, required=True, help="output .png or .svg file")
+        c.set_defaults(func=_run_chart)
+        return c
+
+    c = chart(
+        "data",
+        "the study's data chart for one loading: contours of N, sigma and T1 over the "
+        "(Q, R) plane, useful bags shaded, bounce line marked",
+        "airbag chart data --S 13.3 --k 0.25 --out s13.png",
+    )
+    c.add_argument("--S", type=float, required=True, help=_PARAMS_HELP["S"])
+    _add_point(c, ("k", "burst_psi"))
+    _add_table(c)
+    c = chart(
+        "useful",
+        "the useful-bag regions of several loadings overlaid",
+        "airbag chart useful --S-values 3,6,10,15,20,30 --out useful.png",
+    )
+    c.add_argument(
+        "--S-values",
+        type=_floats,
+        default=[3.0, 6.0, 10.0, 15.0, 20.0, 30.0],
+        help="loadings (default the study's six)",
+    )
+    _add_point(c, ("k", "burst_psi"))
+    _add_table(c)
+    c = chart(
+        "orifice",
+        "N, sigma and T1 against Q at fixed R and S",
+        "airbag chart orifice --R 0.2 --S 15 --out q.png",
+    )
+    _add_point(c, ("R", "S", "k", "burst_psi"))
+    c.add_argument("--num", type=int, default=80, help="Q values (80)")
+    c = chart(
+        "sensitivity",
+        "N and sigma contours of one bag over load x descent speed",
+        'airbag chart sensitivity --mass "600 lb" --descent-speed "24 ft/s" --height '
+        '"38.5 in" --diameter "34 in" --orifice-diameter "4.5 in" --orifice-count 2 '
+        "--out sens.png",
+    )
+    _add_bag(c)
+    _add_point(c, ("k", "burst_psi"))
+    c.add_argument("--spread", type=float, default=0.2, help="largest relative change (0.2)")
+    c.add_argument("--num", type=int, default=11, help="points along each axis (11)")
+    c = chart(
+        "residual-energy",
+        "the residual-energy 30 %% curves: largest R against S for lines of N",
+        "airbag chart residual-energy --out eres.png",
+    )
+    c.add_argument(
+        "--S-values",
+        type=_floats,
+        default=[2.0, 3.0, 4.0, 6.0, 10.0, 15.0, 20.0, 30.0, 40.0],
+        help="loadings [-]",
+    )
+    c.add_argument("--N-values", type=_floats, default=None, help="peak retardations [g]")
+    _add_point(c, ("k", "burst_psi"))
+    _add_table(c)
+    c = chart(
+        "height-speed",
+        "bag height against descent speed for lines of constant R",
+        "airbag chart height-speed --out h.png",
+    )
+    c.add_argument(
+        "--R-values", type=_floats, default=[0.05, 0.1, 0.15, 0.2, 0.3, 0.4], help="R lines [-]"
+    )
+    chart(
+        "max-load",
+        "largest load per bag against bag diameter at 350 lb/ft^2",
+        "airbag chart max-load --out m.png",
+    )
+    c = chart(
+        "history",
+        "the time history of one landing: pressure, height, speed, retardation",
+        "airbag chart history --Q 1.38 --R 0.179 --S 22.2 --out drop1.png",
+    )
+    _add_point(c, ("Q", "R", "S", "k", "burst_psi"))
     return parser
 
 

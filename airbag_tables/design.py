@@ -166,6 +166,8 @@ class BagSystem:
         Energy and retardation efficiencies [-].
     bounces : int
         Rebounds before ground impact.
+    lifted : bool
+        The air left at impact lifts the load again (``P1 >= 1 + 1/S``).
     accepted : bool
         The system meets every requirement.
     reasons : tuple of str
@@ -195,6 +197,7 @@ class BagSystem:
     E1: float = math.nan
     E2: float = math.nan
     bounces: int = 0
+    lifted: bool = False
     accepted: bool = False
     reasons: tuple[str, ...] = ()
     notes: tuple[str, ...] = ()
@@ -424,6 +427,7 @@ class Design(Report):
                         "T1",
                         "H lbf/in",
                         "E_res",
+                        "lifts",
                         "ok",
                     ],
                     [
@@ -441,6 +445,7 @@ class Design(Report):
                             s.T1,
                             s.hoop_tension_lbf_in,
                             s.residual_energy,
+                            s.lifted,
                             s.accepted,
                         )
                         for s in systems
@@ -460,9 +465,11 @@ class Design(Report):
                         ".4g",
                         ".3f",
                         "",
+                        "",
                     ],
                 )
             )
+            out.append("  (lifts: the air left at impact lifts the load again, P1 >= 1 + 1/S)")
             for s in systems:
                 if s.reasons:
                     out.append(f"  n = {s.n} rejected: " + "; ".join(s.reasons))
@@ -538,8 +545,8 @@ def _evaluate(
         )
     elif loading < MIN_EFFICIENT_LOADING_LB_FT2:
         notes.append(
-            f"loading {loading:.0f} lb/ft^2 is below {MIN_EFFICIENT_LOADING_LB_FT2:g} "
-            "lb/ft^2: the air acts as if incompressible and the bag is inefficient"
+            f"loading below {MIN_EFFICIENT_LOADING_LB_FT2:g} lb/ft^2 (inefficient: the air "
+            "acts as if incompressible)"
         )
     s_lo, s_hi = tables.range("S")
     if not (s_lo <= S <= s_hi):
@@ -570,8 +577,6 @@ def _evaluate(
         )
     if not sol.success or sol.N > problem.max_retardation_g or (sol.sigma > problem.sigma_required):
         reasons.append("the directly solved bag misses the limits")
-    if sol.lifted:
-        notes.append("the bag lifts the load again after impact (P1 >= 1 + 1/S)")
     return BagSystem(
         **base,
         Q=cand.Q,
@@ -587,6 +592,7 @@ def _evaluate(
         E1=energy_efficiency(sol.sigma, cand.R),
         E2=retardation_efficiency(sol.N, sol.sigma, cand.R),
         bounces=sol.bounces,
+        lifted=sol.lifted,
         accepted=not reasons,
         reasons=tuple(reasons),
         notes=tuple(notes),

@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import csv
 import json
+import shutil
+import tempfile
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -168,3 +170,68 @@ def _cell(text: str) -> Any:
         return float(text)
     except ValueError:
         return text
+
+
+def default_exports_path(table_path: str | Path) -> Path:
+    """The folder where :func:`write_default_exports` puts a table's exports."""
+    table_path = Path(table_path)
+    return table_path.with_name(f"{table_path.stem}_exports")
+
+
+def write_default_exports(tables: Tables, *, force: bool = False) -> tuple[Path, list[Path]]:
+    """The exports ``python -m build_tables`` writes beside the table.
+
+    The basic theory's charts (``k = 0``, ``burst_psi = 0``; the first tabulated values
+    when those are not in the grid) as CSV files in ``csv/`` and as one xlsx workbook,
+    in ``<table stem>_exports/`` next to the table. The folder is written to a
+    temporary name and swapped in whole, so an interrupted export leaves the previous
+    one intact. Skipped when the folder is newer than the table, unless ``force``.
+
+    Parameters
+    ----------
+    tables : Tables
+        The opened table.
+    force : bool, optional
+        Rewrite even when the exports are up to date.
+
+    Returns
+    -------
+    (Path, list of Path)
+        The exports folder and the files written (empty when up to date).
+    """
+    dest = default_exports_path(tables.path)
+    marker = dest / "about.txt"
+    if (
+        not force
+        and marker.exists()
+        and marker.stat().st_mtime >= Path(tables.path).stat().st_mtime
+    ):
+        return dest, []
+    k = 0.0 if 0.0 in tables.dataset["k"].values else float(tables.dataset["k"].values[0])
+    b_values = tables.dataset["burst_psi"].values
+    b = 0.0 if 0.0 in b_values else float(b_values[0])
+    tmp = Path(tempfile.mkdtemp(prefix=f".{dest.name}-", dir=dest.parent))
+    try:
+        export_tables(tables, tmp / "csv", fmt="csv", k=k, burst_psi=b)
+        export_tables(
+            tables, tmp / f"{tables.path.stem}_k{k:g}_burst{b:g}.xlsx", fmt="xlsx", k=k, burst_psi=b
+        )
+        (tmp / "about.txt").write_text(
+            f"Exports of {tables.path.name} for k = {k:g}, burst_psi = {b:g} psi, written "
+            "by python -m build_tables.\ncsv/cells.csv: one row per cell; "
+            "csv/chart_*.csv: chart-shaped tables (rows Q, columns R); csv/about.csv: "
+            "units and provenance. The xlsx workbook holds the same sheets.\n"
+            "Other subsets: airbag export --format csv|xlsx --k K --burst-psi B --out PATH\n"
+        )
+        old = dest.with_name(f".{dest.name}.old")
+        if old.exists():
+            shutil.rmtree(old)
+        if dest.exists():
+            dest.rename(old)
+        tmp.rename(dest)
+        if old.exists():
+            shutil.rmtree(old)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return dest, sorted(p for p in dest.rglob("*") if p.is_file())
