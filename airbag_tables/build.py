@@ -49,7 +49,12 @@ DEFAULT_TABLE_PATH: Path = Path(__file__).resolve().parent.parent / "data" / "ai
 
 FLOAT_VARS: tuple[str, ...] = ("N", "sigma", "T1", "P1", "residual_energy")
 #: The lookup table on the landed side of the bounce line, over (xi, R, S, k, burst_psi).
-LANDED_VARS: tuple[str, ...] = ("N_landed", "sigma_landed", "T1_landed", "residual_energy_landed")
+LANDED_VARS: tuple[str, ...] = (
+    "N_landed",
+    "sigma_landed",
+    "T1_landed",
+    "residual_energy_landed",
+)
 #: Lines (R, S, k, burst_psi) per task of the bounce-line and lookup-table phase.
 BLOCK_LINES: int = 128
 #: The bounce line is searched down to this fraction of the table's smallest Q. It is 1:
@@ -493,6 +498,7 @@ def build(
             and int(attrs.get("schema_version", -1)) == SCHEMA_VERSION
             and attrs.get("package_version") == __version__
             and attrs.get("solver") == json.dumps(solver_options(), sort_keys=True)
+            and attrs.get("code_digest") == code_digest()
         )
         if same and not resume:
             return BuildSummary(out, grid.size, 0, 0.0, {}, out.stat().st_size, up_to_date=True)

@@ -21,6 +21,9 @@ range::
     num = 37
     power = 2.0         # nodes (j / (num - 1))^power, clustered at the bounce line
 
+    [eta]               # the lookup table's burst coordinate, nodes in [0, 1]
+    num = 11            # (or `values`; left out: the burst axis over its largest value)
+
 Axes left out of the file take the default grid's values.
 """
 
@@ -60,6 +63,9 @@ DEFAULT_SPEC: dict[str, dict[str, Any]] = {
     "burst_psi": {"start": 0.0, "stop": 10.0, "num": 7, "scale": "linear"},
     # lookup table: nodes xi = (j / (num - 1))^power, clustered at the bounce line
     "xi": {"num": 37, "power": 2.0},
+    # lookup table: burst coordinate nodes; finer than the burst axis because the peak
+    # retardation changes branch (peak at the burst, or later) along it
+    "eta": {"num": 11},
 }
 
 #: A small grid over the same ranges, for quick runs and tests.
@@ -70,6 +76,7 @@ QUICK_SPEC: dict[str, dict[str, Any]] = {
     "k": {"start": 0.0, "stop": 0.5, "num": 2, "scale": "linear"},
     "burst_psi": {"start": 0.0, "stop": 10.0, "num": 2, "scale": "linear"},
     "xi": {"num": 9, "power": 2.0},
+    "eta": {"num": 2},
 }
 
 
@@ -160,8 +167,8 @@ def _axis_from_spec(name: str, spec: Any) -> Axis:
     return Axis(name, tuple(float(v) for v in values), scale)
 
 
-def _xi_from_spec(spec: Any) -> tuple[float, ...]:
-    where = "grid axis 'xi'"
+def _xi_from_spec(spec: Any, name: str = "xi") -> tuple[float, ...]:
+    where = f"grid axis {name!r}"
     if not isinstance(spec, dict):
         msg = f"{where}: expected a table with `values` or `num` (and `power`), got {spec!r}"
         raise ValueError(msg)
@@ -198,6 +205,7 @@ class Grid:
 
     axes: tuple[Axis, ...]
     xi: tuple[float, ...] = ()
+    eta_nodes: tuple[float, ...] | None = None
 
     @classmethod
     def from_spec(cls, spec: dict[str, Any], base: dict[str, Any] | None = None) -> Grid:
@@ -220,14 +228,16 @@ class Grid:
             For an unknown axis, an empty, unsorted or duplicate-valued axis, or values
             outside the model's domain.
         """
-        unknown = set(spec) - {*AXES, "xi"}
+        unknown = set(spec) - {*AXES, "xi", "eta"}
         if unknown:
-            msg = f"unknown grid axes {sorted(unknown)}; the axes are {[*AXES, 'xi']}"
+            msg = f"unknown grid axes {sorted(unknown)}; the axes are {[*AXES, 'xi', 'eta']}"
             raise ValueError(msg)
         merged = dict(DEFAULT_SPEC if base is None else base)
         merged.update(spec)
         axes = tuple(_axis_from_spec(name, merged[name]) for name in AXES)
-        return cls(axes, _xi_from_spec(merged.get("xi", DEFAULT_SPEC["xi"])))
+        xi = _xi_from_spec(merged.get("xi", DEFAULT_SPEC["xi"]))
+        eta = _xi_from_spec(merged["eta"], "eta") if "eta" in merged else None
+        return cls(axes, xi, eta)
 
     @classmethod
     def from_toml(cls, path: str | Path) -> Grid:
@@ -273,6 +283,8 @@ class Grid:
             a.name: {"values": list(a.values), "scale": a.scale} for a in self.axes
         }
         spec["xi"] = {"values": list(self.xi)}
+        if self.eta_nodes is not None:
+            spec["eta"] = {"values": list(self.eta_nodes)}
         return json.dumps(spec, sort_keys=True, separators=(",", ":"))
 
     @property
@@ -285,26 +297,32 @@ class Grid:
         """Nodes of the lookup table's burst coordinate ``eta = burst / min(b*, b_max)``.
 
         ``b*`` is the largest burst pressure that still bursts at that (R, S, k) and
-        ``b_max`` the grid's largest burst pressure; the nodes are the burst axis over
-        ``b_max``, so where ``b* >= b_max`` the lookup table's burst nodes are the grid's.
+        ``b_max`` the grid's largest burst pressure. By default the nodes are the burst
+        axis over ``b_max``; a grid may set its own (the default grid does).
         """
+        if self.eta_nodes is not None:
+            return np.asarray(self.eta_nodes, dtype=np.float64)
         b = self.axis("burst_psi").array
         return b / b[-1] if b[-1] > 0 else np.zeros_like(b)
 
     @property
     def line_shape(self) -> tuple[int, ...]:
-        """Shape of the (R, S, k, burst_psi) lines along Q."""
-        return self.shape[1:]
+        """Shape of the (R, S, k, eta) lines of the lookup table along Q."""
+        return (*self.shape[1:4], len(self.eta))
 
     @property
     def n_lines(self) -> int:
-        """Number of (R, S, k, burst_psi) lines along Q."""
+        """Number of (R, S, k, eta) lines along Q."""
         return int(np.prod(self.line_shape))
 
     def line_points(self, start: int, stop: int) -> dict[str, np.ndarray]:
-        """R, S, k, burst_psi of the lines ``start:stop`` in C order."""
+        """R, S, k and ``eta * b_max`` (as burst_psi) of the lines ``start:stop``, C order."""
         idx = np.unravel_index(np.arange(start, stop), self.line_shape)
-        return {a.name: a.array[i] for a, i in zip(self.axes[1:], idx, strict=True)}
+        b_max = self.axis("burst_psi").values[-1]
+        nodes = [self.axis("R").array, self.axis("S").array, self.axis("k").array,
+                 self.eta * b_max]  # fmt: skip
+        names = ("R", "S", "k", "burst_psi")
+        return {n: v[i] for n, v, i in zip(names, nodes, idx, strict=True)}
 
     def cell_points(self, start: int, stop: int) -> dict[str, np.ndarray]:
         """Parameter values of the cells ``start:stop`` in C (row-major) order.

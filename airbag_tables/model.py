@@ -318,6 +318,7 @@ def hoop_tension_lbf_in(P_peak: float, diameter_ft: float, k: float = 0.0) -> fl
     return (P_peak - 1.0) * AMBIENT_PRESSURE_LBF_FT2 * stretched / 24.0
 
 
+@njit(cache=True)
 def burst_pressure_ratio(burst_psi: float) -> float:
     """Bag pressure ratio at which a patch of gauge strength ``burst_psi`` bursts.
 

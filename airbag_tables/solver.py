@@ -130,8 +130,8 @@ _EV_TOUCHDOWN = 4
 _EV_PEAK = 5
 
 # Layout of the result vector of `integrate`.
-_N, _SIGMA, _T1, _P1, _ERES, _LIFTED, _BOUNCES, _TPEAK, _NSTEPS, _NFEV, _PPEAK = range(11)
-N_RESULTS = 11
+_N, _SIGMA, _T1, _P1, _ERES, _LIFTED, _BOUNCES, _TPEAK, _NSTEPS, _NFEV, _PPEAK, _NFLOW = range(12)
+N_RESULTS = 12
 
 
 @njit(cache=True)
@@ -456,6 +456,8 @@ def integrate(
                 th = min(th, theta)
                 _dense(s, h, Qd, th, work)
                 n_peak = retardation(work[0], S, k)
+                if not sealed and not (n_peak <= res[_NFLOW]):  # NaN until the first
+                    res[_NFLOW] = n_peak
                 if n_peak > N:
                     N = n_peak
                     T_peak = t + th * h
@@ -524,6 +526,7 @@ def _integrate_batch(Q, R, S, k, P_burst, rtol, atol, t_max, max_steps, out_f, o
         out_f[3, j] = res[_P1]
         out_f[4, j] = res[_ERES]
         out_f[5, j] = res[_PPEAK] if st <= 1 else np.nan
+        out_f[6, j] = res[_NFLOW] if st <= 1 else np.nan
         out_i[0, j] = st
         out_i[1, j] = int(res[_BOUNCES])
         out_i[2, j] = 1 if res[_LIFTED] == 1.0 else 0
@@ -561,7 +564,7 @@ def bounce_line(R, S, k, P_burst, q_low, q_high, rtol, atol, out):
 
     Loads with a smaller orifice come to rest and rebound before landing; with a larger
     one they land in one stroke (checked on every table line). ``out[j]`` is the
-    smallest Q in ``[q_low, q_high]`` that lands in one stroke, to a relative 1e-9, by
+    smallest Q in ``[q_low, q_high]`` that lands in one stroke, to a relative 1e-7, by
     bisection in log Q: ``q_low`` when even that lands, NaN when ``q_high`` does not.
     """
     lo_l, hi_l = np.log(q_low), np.log(q_high)
@@ -573,7 +576,7 @@ def bounce_line(R, S, k, P_burst, q_low, q_high, rtol, atol, out):
             out[j] = q_low
             continue
         a, b = lo_l, hi_l
-        while b - a > 1e-9:
+        while b - a > 1e-7:
             m = 0.5 * (a + b)
             if lands_in_one_stroke(np.exp(m), R[j], S[j], k[j], P_burst[j], rtol, atol):
                 b = m
@@ -638,6 +641,10 @@ class Solution:
     P_peak : float
         Bag pressure over ambient at the peak retardation [-] (it sets the peak fabric
         hoop tension).
+    N_flow : float
+        Largest retardation at a pressure maximum with the orifice open [g]; NaN when
+        the pressure peaks only at the patch burst or at ground impact. ``N`` is the
+        largest of this, the retardation at the burst and the one at impact.
     status : Status
         Outcome; ``success`` is true when the load landed.
     n_steps, n_fev : int
@@ -660,6 +667,7 @@ class Solution:
     lifted: bool
     T_peak: float
     P_peak: float
+    N_flow: float
     status: Status
     n_steps: int
     n_fev: int
@@ -694,6 +702,7 @@ class Solution:
                 "lifted",
                 "T_peak",
                 "P_peak",
+                "N_flow",
                 "n_steps",
                 "n_fev",
             )
@@ -707,8 +716,8 @@ class Solution:
 class Solutions:
     """Results of :func:`solve_many`, numpy arrays of the broadcast input shape.
 
-    Float results (``N``, ``sigma``, ``T1``, ``P1``, ``residual_energy``, ``P_peak``)
-    are NaN where ``status`` says the load did not land; ``status`` holds
+    Float results (``N``, ``sigma``, ``T1``, ``P1``, ``residual_energy``, ``P_peak``,
+    ``N_flow``) are NaN where ``status`` says the load did not land; ``status`` holds
     :class:`Status` codes.
     """
 
@@ -727,6 +736,7 @@ class Solutions:
     status: np.ndarray
     n_steps: np.ndarray
     P_peak: np.ndarray
+    N_flow: np.ndarray
 
     @property
     def success(self) -> np.ndarray:
@@ -891,6 +901,7 @@ def solve(
         lifted=bool(res[_LIFTED] == 1.0),
         T_peak=float(res[_TPEAK]) if landed else np.nan,
         P_peak=float(res[_PPEAK]) if landed else np.nan,
+        N_flow=float(res[_NFLOW]) if landed else np.nan,
         status=status,
         n_steps=int(res[_NSTEPS]),
         n_fev=int(res[_NFEV]),
@@ -980,7 +991,7 @@ def solve_many(
     shape = arrays["Q"].shape
     flat = {name: np.ascontiguousarray(a, dtype=np.float64).ravel() for name, a in arrays.items()}
     n = flat["Q"].size
-    out_f = np.empty((6, n))
+    out_f = np.empty((7, n))
     out_i = np.empty((4, n), dtype=np.int64)
     P_burst = burst_pressure_ratio(flat["burst_psi"])
     inputs = (flat["Q"], flat["R"], flat["S"], flat["k"], P_burst)
@@ -998,6 +1009,7 @@ def solve_many(
         P1=out_f[3].reshape(shape),
         residual_energy=out_f[4].reshape(shape),
         P_peak=out_f[5].reshape(shape),
+        N_flow=out_f[6].reshape(shape),
         bounces=out_i[1].reshape(shape).astype(np.int32),
         lifted=out_i[2].reshape(shape).astype(bool),
         status=out_i[0].reshape(shape).astype(np.int8),

@@ -41,6 +41,7 @@ from ._validation import broadcast_inputs, check_scalar
 from .build import DEFAULT_TABLE_PATH
 from .grid import AXES, DOMAIN, Grid
 from .limits import USEFUL
+from .model import burst_pressure_ratio, retardation
 from .schema import SCHEMA_VERSION
 from .solver import Status, solve, solve_many
 
@@ -49,25 +50,43 @@ LOOKUP_VARS: tuple[str, ...] = ("N", "sigma", "T1", "residual_energy")
 
 
 def _to_smooth(v: np.ndarray) -> np.ndarray:
-    """Interpolation coordinates of the quantities: log(N + 1), sigma, log(T1), E_res.
+    """Interpolation coordinates of the packed quantities: log(N + 1), sigma^2, log(T1), E_res.
 
     N + 1 (the peak gauge pressure times S) and T1 are positive and vary roughly as
     powers of Q, R and S, so their logarithms are closer to linear in log Q, log R,
-    log S; measured, this halves the lookup error in N and T1 (benchmarks/).
+    log S; measured, this halves the lookup error in N and T1 (benchmarks/). sigma is
+    interpolated as sigma^2, the impact kinetic energy, which stays smooth where a load
+    comes to rest just at the ground (there sigma goes as a square root).
     """
     out = v.copy()
     with np.errstate(invalid="ignore", divide="ignore"):
         out[..., 0] = np.log(v[..., 0] + 1.0)
+        out[..., 1] = v[..., 1] ** 2
         out[..., 2] = np.log(v[..., 2])
     return out
 
 
-def _from_smooth(u: np.ndarray) -> np.ndarray:
-    """Inverse of :func:`_to_smooth`."""
-    out = u.copy()
-    out[..., 0] = np.exp(u[..., 0]) - 1.0
-    out[..., 2] = np.exp(u[..., 2])
-    return out
+@njit(cache=True)
+def _from_smooth(u, N_burst, out, p):
+    """Inverse of :func:`_to_smooth` for one packed row ``u``, written to ``out[p]``.
+
+    The peak retardation is at least the retardation at the instant the patch bursts,
+    which is known exactly: where that branch is the peak, ``N`` has a kink along the
+    burst coordinate that interpolation rounds off from below, and the exact branch
+    restores it (measured: the 99th percentile of the N error falls by a quarter).
+    """
+    for q in range(out.shape[1]):
+        out[p, q] = u[q]
+    out[p, 0] = max(math.exp(u[0]) - 1.0, N_burst)
+    out[p, 1] = math.sqrt(max(u[1], 0.0))
+    out[p, 2] = math.exp(u[2])
+
+
+def _landed_values(dataset: Any) -> np.ndarray:
+    """The landed-side table packed for interpolation: N, sigma, T1, E_res."""
+    return np.stack(
+        [dataset[f"{v}_landed"].values.astype(np.float64) for v in LOOKUP_VARS], axis=-1
+    )
 
 
 class Source(enum.IntEnum):
@@ -144,9 +163,14 @@ def _line_ok(ok, lo, axis, start, m):
     return True
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True, fastmath={"contract", "reassoc", "arcp"})
 def _accumulate(values, ok, first, cnt, w, acc):
-    """Weighted sum over the stencil; False when a stencil cell is not usable."""
+    """Weighted sum over the stencil; False when a stencil cell is not usable.
+
+    Unusable cells hold NaN in every quantity (see :meth:`Tables.__init__`), so a
+    stencil that touches one gives a NaN sum: one test at the end replaces a test per
+    cell. (fastmath here keeps NaN semantics: no ``nnan`` flag.)
+    """
     acc[:] = 0.0
     nq = values.shape[5]
     for a in range(cnt[0]):
@@ -162,11 +186,12 @@ def _accumulate(values, ok, first, cnt, w, acc):
                     wabcd = wabc * w[3, d]
                     for e in range(cnt[4]):
                         ie = first[4] + e
-                        if not ok[ia, ib, ic, id_, ie]:
-                            return False
                         ww = wabcd * w[4, e]
                         for q in range(nq):
                             acc[q] += ww * values[ia, ib, ic, id_, ie, q]
+    for q in range(nq):  # noqa: SIM110 (a loop: numba compiles no generators here)
+        if not np.isfinite(acc[q]):
+            return False
     return True
 
 
@@ -237,12 +262,13 @@ def _scratch():
 
 
 @njit(cache=True)
-def _pipeline_range(bt, qb, land, b_max, log_q_max, U, out, source, log_qb, p0, p1):
+def _pipeline_range(bt, qb, land, b_max, log_q_max, log_sk, U, out, source, log_qb, p0, p1):
     """The three lookup stages for points ``p0:p1`` of ``U`` (log Q, log R, log S, k, burst).
 
     ``bt``, ``qb``, ``land`` are (values, ok, nodes) of the burst threshold, the bounce
     line and the landed-side table. Codes as :class:`Source`; 4 is "bounces". ``log_qb``
     receives log Q of the bounce line at each point's (R, S, k, burst) (NaN if none).
+    ``log_sk`` says whether the S and k columns of ``U`` are logarithms.
     """
     nq = out.shape[1]
     scratch = _scratch()
@@ -280,10 +306,10 @@ def _pipeline_range(bt, qb, land, b_max, log_q_max, U, out, source, log_qb, p0, 
                 out[p, q] = np.nan
             source[p] = 4
         else:
-            for q in range(nq):
-                out[p, q] = o4[0, q]
-            out[p, 0] = math.exp(o4[0, 0]) - 1.0  # inverse of _to_smooth
-            out[p, 2] = math.exp(o4[0, 2])
+            S = math.exp(U[p, 2]) if log_sk[0] else U[p, 2]
+            k = math.exp(U[p, 3]) if log_sk[1] else U[p, 3]
+            N_burst = retardation(burst_pressure_ratio(U[p, 4]), S, k)
+            _from_smooth(o4[0], N_burst, out, p)
             source[p] = code
 
 
@@ -296,7 +322,7 @@ def _pipeline_parallel(
     bt_v, bt_ok, b0, b1, b2, b3, b4,
     qb_v, qb_ok, q0, q1, q2, q3, q4,
     la_v, la_ok, l0, l1, l2, l3, l4,
-    b_max, log_q_max, U, out, source, log_qb,
+    b_max, log_q_max, log_sk, U, out, source, log_qb,
 ):  # fmt: skip
     # arrays one by one: numba's parallel loops take no nested tuples of arrays
     n = U.shape[0]
@@ -306,7 +332,8 @@ def _pipeline_parallel(
             (bt_v, bt_ok, (b0, b1, b2, b3, b4)),
             (qb_v, qb_ok, (q0, q1, q2, q3, q4)),
             (la_v, la_ok, (l0, l1, l2, l3, l4)),
-            b_max, log_q_max, U, out, source, log_qb, c * _CHUNK, min(n, (c + 1) * _CHUNK),
+            b_max, log_q_max, log_sk, U, out, source, log_qb, c * _CHUNK,
+            min(n, (c + 1) * _CHUNK),
         )  # fmt: skip
 
 
@@ -434,9 +461,12 @@ class Tables:
         dummy = np.zeros(1)
 
         def stage(values: np.ndarray, *nodes: np.ndarray) -> tuple:
-            # (values[..., q], usable cells, axis nodes) as the compiled pipeline takes them
-            values = np.ascontiguousarray(values)
+            # (values[..., q], usable cells, axis nodes) as the compiled pipeline takes
+            # them: float32 (as stored) halves the memory traffic of random lookups, and
+            # an unusable cell is NaN in every quantity
             ok = np.isfinite(values).all(axis=-1)
+            values = np.ascontiguousarray(values, dtype=np.float32)
+            values[~ok] = np.nan
             return values, np.ascontiguousarray(ok), nodes
 
         # stage 0: log of the burst threshold b* over (R, S, k), dummy first and last axes
@@ -446,12 +476,11 @@ class Tables:
         lqb = np.log(dataset["Q_bounce"].values.astype(np.float64))
         self._qb = stage(lqb[None, ..., None], dummy, R_nodes, S_nodes, k_nodes, eta_nodes)
         # stage 2: the landed side over (xi, R, S, k, eta); only one-stroke landings count
-        landed = np.stack(
-            [dataset[f"{v}_landed"].values.astype(np.float64) for v in LOOKUP_VARS], axis=-1
-        )
+        landed = _landed_values(dataset)
         landed[dataset["status_landed"].values != Status.LANDED] = np.nan
         self._land = stage(_to_smooth(landed), xi_nodes, R_nodes, S_nodes, k_nodes, eta_nodes)
         self._b_max = self.grid.axis("burst_psi").values[-1]
+        self._log_sk = np.array([self.grid.axis(a).scale == "log" for a in ("S", "k")])
         self._log_q_max = math.log(self.grid.axis("Q").values[-1])
 
     def __repr__(self) -> str:
@@ -578,7 +607,7 @@ class Tables:
         out = np.empty((n, len(LOOKUP_VARS)))
         source = np.empty(n, dtype=np.int8)
         log_qb = np.empty(n) if log_qb is None else log_qb
-        rest = (self._b_max, self._log_q_max, U, out, source, log_qb)
+        rest = (self._b_max, self._log_q_max, self._log_sk, U, out, source, log_qb)
         if parallel and n >= 2 * _CHUNK:
             flat = [x for v, ok, nodes in (self._bt, self._qb, self._land) for x in (v, ok, *nodes)]
             _pipeline_parallel(*flat, *rest)

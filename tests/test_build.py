@@ -27,6 +27,7 @@ SMALL = {
     "S": {"values": [2.0, 10.0, 30.0]},
     "k": {"values": [0.0, 0.5]},
     "burst_psi": {"values": [0.0, 5.0]},
+    "eta": {"values": [0.0, 0.5, 1.0]},
 }
 SMALL_TOML = """
 [Q]
@@ -43,6 +44,8 @@ values = [2.0, 10.0, 30.0]
 values = [0.0, 0.5]
 [burst_psi]
 values = [0.0, 5.0]
+[eta]
+values = [0.0, 0.5, 1.0]
 """
 
 
@@ -237,6 +240,7 @@ def test_dask_local_cluster_equals_loky(small_table: Path, tmp_path: Path) -> No
         ("[Q]\nstart = 0.1\nstop = 1\n", "missing ['num']"),
         ("[Q]\nvalues = [0.0, 1.0]\nscale = 'log'\n", "log-scale axis needs values > 0"),
         ("[Q\n", "not valid TOML"),
+        ("[eta]\nvalues = [0.0, 0.5]\n", "grid axis 'eta': values must increase strictly"),
     ],
 )
 def test_bad_grid_spec_is_a_clear_error(toml, fragment, tmp_path, capsys) -> None:

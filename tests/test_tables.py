@@ -74,23 +74,28 @@ def test_lookup_reproduces_the_landed_table_nodes(tables) -> None:
 
 def test_lookup_accuracy_against_direct_solves(tables) -> None:
     # Off-grid points whose direct solve is a useful bag (5 <= N <= 14, sigma <= 0.5,
-    # T1 <= 3). Measured on 2000 points (README): 97 % interpolated; medians 0.09 % in N,
-    # 0.0002 in sigma, 0.001 in T1; p99 3.3 %, 0.054, 0.035. These bounds are that
-    # measurement with a margin for the smaller sample, so a worse table or interpolator
-    # fails here (the targets are not yet met: README).
+    # T1 <= 3). Measured on 2000 points (README): 99 % interpolated; medians 0.02 % in
+    # N, 0.0001 in sigma, 0.0005 in T1; p99 3.3 %, 0.053, 0.033 over all S, and 0.89 %,
+    # 0.0065, 0.030 at practical loadings (S >= 6.05). These bounds are that measurement
+    # with a margin for the smaller sample, so a worse table or interpolator fails here
+    # (the p99 targets are not all met: README).
     import sys
 
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
     from lookup_accuracy import measure
 
     err = measure(tables, 300, seed=5)
-    assert err["valid"].mean() > 0.93
-    assert np.median(err["N"]) < 0.003
-    assert np.median(err["sigma"]) < 0.002
-    assert np.median(err["T1"]) < 0.005
-    assert np.percentile(err["N"], 99) < 0.08
-    assert np.percentile(err["sigma"], 99) < 0.1
-    assert np.percentile(err["T1"], 99) < 0.15
+    assert err["valid"].mean() > 0.97
+    assert np.median(err["N"]) < 0.001
+    assert np.median(err["sigma"]) < 0.0005
+    assert np.median(err["T1"]) < 0.002
+    assert np.percentile(err["N"], 99) < 0.06
+    assert np.percentile(err["sigma"], 99) < 0.07
+    assert np.percentile(err["T1"], 99) < 0.06
+    practical = err["S"] >= 6.05  # loadings up to the study's 350 lb/ft^2
+    assert np.percentile(err["N"][practical], 99) < 0.015
+    assert np.percentile(err["sigma"][practical], 99) < 0.015
+    assert np.percentile(err["T1"][practical], 99) < 0.05
 
 
 def test_bounce_region_is_flagged_not_smeared(tables) -> None:
