@@ -146,13 +146,14 @@ def data_chart(
     return _save(fig, out)
 
 
-#: The study's six loadings, the default of :func:`useful_regions_chart`.
-STUDY_LOADINGS: tuple[float, ...] = (3.0, 6.0, 10.0, 15.0, 20.0, 30.0)
+#: Six loadings across the table's range, the default of the multi-loading charts and
+#: studies. (The study printed six charts; SPEC does not give their S values.)
+DEFAULT_LOADINGS: tuple[float, ...] = (3.0, 6.0, 10.0, 15.0, 20.0, 30.0)
 
 
 def useful_regions_chart(
     tables: Tables,
-    S: Sequence[float] = STUDY_LOADINGS,
+    S: Sequence[float] = DEFAULT_LOADINGS,
     k: float = 0.0,
     burst_psi: float = 0.0,
     *,
@@ -166,7 +167,7 @@ def useful_regions_chart(
     tables : Tables
         An opened table.
     S : sequence of float, optional
-        Loading parameters [-]; the study's six by default.
+        Loading parameters [-]; :data:`DEFAULT_LOADINGS` by default.
     k, burst_psi : float, optional
         Fabric stretch [-] and patch burst pressure [psi].
     resolution : int, optional

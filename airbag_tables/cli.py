@@ -409,7 +409,8 @@ def _run_chart(args: argparse.Namespace) -> int:
     if kind == "data":
         charts.data_chart(tables, args.S, args.k, args.burst_psi, out=args.out)
     elif kind == "useful":
-        charts.useful_regions_chart(tables, args.S_values, args.k, args.burst_psi, out=args.out)
+        S = charts.DEFAULT_LOADINGS if args.S_values is None else args.S_values
+        charts.useful_regions_chart(tables, S, args.k, args.burst_psi, out=args.out)
     elif kind == "orifice":
         from .studies import orifice_study
 
@@ -742,8 +743,8 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument(
         "--S-values",
         type=_floats,
-        default=[3.0, 6.0, 10.0, 15.0, 20.0, 30.0],
-        help="loadings (default the study's six)",
+        default=None,
+        help="loadings (default 3,6,10,15,20,30)",
     )
     _add_point(c, ("k", "burst_psi"))
     _add_table(c)

@@ -20,6 +20,7 @@ import numpy as np
 
 from ._report import Report, fields, plain, table
 from ._validation import check_positive_int, check_scalar
+from .charts import DEFAULT_LOADINGS
 from .constants import AMBIENT_PRESSURE_LBF_FT2, GRAVITY_FT_S2, GROUND_HEIGHT_RATIO
 from .limits import (
     MAX_HEIGHT_OVER_DIAMETER,
@@ -1049,7 +1050,7 @@ def residual_energy_curves(
     Parameters
     ----------
     S : array_like, optional
-        Loading parameters; the study's six (3, 6, 10, 15, 20, 30) by default [-].
+        Loading parameters; ``charts.DEFAULT_LOADINGS`` (3 to 30) by default [-].
     N : array_like, optional
         Peak retardations; 5 to 14 g by default [g].
     limit : float, optional
@@ -1079,7 +1080,7 @@ def residual_energy_curves(
     from .tables import open_tables
 
     tables = open_tables() if tables is None else tables
-    S = np.atleast_1d(np.asarray([3, 6, 10, 15, 20, 30] if S is None else S, dtype=float))
+    S = np.atleast_1d(np.asarray(DEFAULT_LOADINGS if S is None else S, dtype=float))
     N = np.atleast_1d(np.asarray(np.arange(5.0, 15.0) if N is None else N, dtype=float))
     for name, arr in (("S", S), ("N", N)):
         if not (arr.ndim == 1 and np.all(np.isfinite(arr)) and np.all(arr > 0)):

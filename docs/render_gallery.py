@@ -30,12 +30,16 @@ DROP1_ARGS = (
 def gallery(tables):
     """(file stem, caption, command, draw(out)) for every chart of the gallery."""
     items = []
-    for S, k, b, what in (
+    cases = [(S, 0.0, 0.0, "inextensible fabric, weak patch") for S in ch.DEFAULT_LOADINGS]
+    cases += [
         (13.3, 0.0, 0.0, "the RAE drop tests' 1000 lb load"),
         (13.3, 0.25, 0.0, "extensible fabric k = 0.25"),
         (13.3, 0.0, 5.0, "a 5 psi bursting patch"),
-        (5.0, 0.25, 5.0, "a heavy loading, k = 0.25, 5 psi patch"),
-    ):
+        (6.0, 0.25, 0.0, "a heavy loading, extensible fabric k = 0.25"),
+        (6.0, 0.0, 5.0, "a heavy loading, 5 psi bursting patch"),
+        (5.0, 0.25, 5.0, "k = 0.25 and a 5 psi patch"),
+    ]
+    for S, k, b, what in cases:
         stem = f"data_S{S:g}" + (f"_k{k:g}" if k else "") + (f"_b{b:g}" if b else "")
         items.append(
             (
@@ -48,7 +52,7 @@ def gallery(tables):
     items += [
         (
             "useful_regions",
-            "Useful-bag regions of the study's six loadings",
+            "Useful-bag regions of six loadings, S = 3 to 30",
             "airbag chart useful --out useful_regions.png",
             lambda out: ch.useful_regions_chart(tables, out=out),
         ),
