@@ -16,6 +16,7 @@ Every function returns the figure and writes it when ``out`` is given.
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -53,6 +54,29 @@ def _save(fig: Any, out: str | Path | None) -> Any:
             raise ValueError(msg)
         fig.savefig(out, dpi=130)
     return fig
+
+
+def _label_spots(cset: Any, frac: float, xlim: tuple, ylim: tuple, placed: list) -> list:
+    """One label point per contour level, on log axes: on the level's longest segment,
+    as near the log-height ``frac`` of the axes as the labels already ``placed`` (axes
+    fractions, updated) allow without overlapping; a level with no free spot is skipped.
+    """
+    lx, ly = np.log(xlim[1] / xlim[0]), np.log(ylim[1] / ylim[0])
+    spots = []
+    for segs in cset.allsegs:
+        segs = [sg for sg in segs if len(sg) > 4]
+        if not segs:
+            continue
+        seg = max(segs, key=len)
+        fx = np.log(seg[:, 0] / xlim[0]) / lx
+        fy = np.log(seg[:, 1] / ylim[0]) / ly
+        inside = (fx > 0.04) & (fx < 0.93) & (fy > 0.03) & (fy < 0.97)
+        for i in np.flatnonzero(inside)[np.argsort(np.abs(fy[inside] - frac))]:
+            if all(math.hypot(fx[i] - x, fy[i] - y) > 0.11 for x, y in placed):
+                placed.append((fx[i], fy[i]))
+                spots.append((float(seg[i, 0]), float(seg[i, 1])))
+                break
+    return spots
 
 
 def data_chart(
@@ -110,9 +134,16 @@ def data_chart(
     cT = ax.contour(
         QQ, RR, res.T1, levels=T1_LEVELS, colors="tab:green", linewidths=1.0, linestyles=":"
     )
-    ax.clabel(cN, fmt="N=%g", fontsize=7)
-    ax.clabel(cs, fmt="sigma=%g", fontsize=7)
-    ax.clabel(cT, fmt="T1=%g", fontsize=7)
+    # labels along a separate guide per set (automatic placement piles them up where
+    # the contours crowd at the chart's edges)
+    placed: list = []
+    for cset, fmt, frac in ((cN, "N=%g", 0.35), (cs, "sigma=%g", 0.75), (cT, "T1=%g", 0.55)):
+        spots = _label_spots(cset, frac, (q_lo, q_hi), (r_lo, r_hi), placed)
+        if spots:
+            # not inline: cutting gaps on log axes removes long stretches of line
+            for text in ax.clabel(cset, fmt=fmt, fontsize=7, manual=spots, inline=False):
+                text.set_bbox({"facecolor": "white", "edgecolor": "none", "alpha": 0.75,
+                               "pad": 0.6})  # fmt: skip
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("orifice parameter Q = a c / (B u0 sqrt(gamma)) [-]")

@@ -44,8 +44,8 @@ _LB_FT2_TO_KG_M2 = LB / FT**2
 
 #: How :func:`design` picks its recommendation among the accepted systems.
 RECOMMENDATION_RULE = (
-    "Recommended: the study prefers more bags (lower fabric tension), among the "
-    "accepted systems at efficient loadings (100 to 350 lb/ft^2) first:"
+    "Why this one: the study prefers more bags (lower fabric tension), here among the "
+    "accepted systems at efficient loadings (100 to 350 lb/ft^2) first."
 )
 _LBF_IN_TO_N_M = 4.4482216152605 / (0.0254)
 
@@ -380,7 +380,7 @@ class Design(Report):
         )
         out += ["", self.verdict]
         if self.recommended is not None:
-            out += ["", RECOMMENDATION_RULE]
+            out += ["", RECOMMENDATION_RULE, ""]
             out.append(self.recommended.summary())
             out += [f"  note: {n}" for n in self.recommended.notes]
         if self.alternative is not None:
