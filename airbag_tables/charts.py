@@ -137,7 +137,7 @@ def data_chart(
     # labels along a separate guide per set (automatic placement piles them up where
     # the contours crowd at the chart's edges)
     placed: list = []
-    for cset, fmt, frac in ((cN, "N=%g", 0.35), (cs, "sigma=%g", 0.75), (cT, "T1=%g", 0.55)):
+    for cset, fmt, frac in ((cN, "N=%g", 0.35), (cT, "T1=%g", 0.55), (cs, "sigma=%g", 0.75)):
         spots = _label_spots(cset, frac, (q_lo, q_hi), (r_lo, r_hi), placed)
         if spots:
             # not inline: cutting gaps on log axes removes long stretches of line
