@@ -267,15 +267,14 @@ def orifice_chart(study: OrificeStudy, *, out: str | Path | None = None) -> Any:
         "sigma": "impact speed ratio sigma [-]",
         "T1": "compression time T1 [-]",
     }
-    ur = study.useful_range
     for ax, name in zip(axes, ("N", "sigma", "T1"), strict=True):
         y = getattr(study, name)
         ax.plot(study.Q, y, color="k", lw=1.5)
         if np.isfinite(study.Q_bounce):
             ax.axvspan(study.Q[0], study.Q_bounce, color="#eeeeee", label="rebounds before landing")
             ax.axvline(study.Q_bounce, color="k", lw=1.0, ls="--", label="bounce line")
-        if ur is not None:
-            ax.axvspan(*ur, color="#d8ecd0", label="useful bags")
+        for j, span in enumerate(study.useful_ranges):
+            ax.axvspan(*span, color="#d8ecd0", label="useful bags" if j == 0 else None)
         for v in limits[name]:
             if v is not None:
                 ax.axhline(v, color="tab:red", lw=0.8, ls=":")

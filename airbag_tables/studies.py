@@ -444,6 +444,9 @@ class OrificeStudy(Report):
         Inside the useful-bag region.
     Q_bounce : float
         Bounce line: the smallest Q that lands in one stroke [-] (NaN if none).
+    useful_ranges : tuple of (float, float)
+        The intervals of Q inside the useful-bag region, their ends located by
+        bisection on direct solves to a relative 1e-6 (within the sampled Q range) [-].
     """
 
     R: float
@@ -458,14 +461,14 @@ class OrificeStudy(Report):
     status: np.ndarray
     useful: np.ndarray
     Q_bounce: float
+    useful_ranges: tuple[tuple[float, float], ...] = ()
 
     @property
     def useful_range(self) -> tuple[float, float] | None:
         """Smallest and largest useful Q [-], None when no Q is useful."""
-        if not self.useful.any():
+        if not self.useful_ranges:
             return None
-        q = self.Q[self.useful]
-        return float(q.min()), float(q.max())
+        return self.useful_ranges[0][0], self.useful_ranges[-1][1]
 
     def report(self) -> str:
         """A table of the results against Q."""
@@ -474,7 +477,12 @@ class OrificeStudy(Report):
             [
                 ("R, S, k, burst", f"{self.R:g}, {self.S:g}, {self.k:g}, {self.burst_psi:g} psi"),
                 ("bounce line Q", self.Q_bounce),
-                ("useful Q range", "none" if ur is None else f"{ur[0]:.4g} to {ur[1]:.4g}"),
+                (
+                    "useful Q",
+                    "none"
+                    if ur is None
+                    else ", ".join(f"{a:.4g} to {b:.4g}" for a, b in self.useful_ranges),
+                ),
             ]
         )
         rows = [
@@ -563,6 +571,35 @@ def orifice_study(
         qb,
     )
     useful = sol.success & USEFUL.contains(sol.N, sol.sigma, sol.T1)
+
+    def is_useful(q: float) -> bool:
+        s = solve(q, R, S, k=k, burst_psi=burst_psi)
+        return bool(s.success and USEFUL.contains(s.N, s.sigma, s.T1))
+
+    def edge(i: int) -> float:
+        """The useful/not-useful boundary between samples i and i + 1."""
+        a, b = math.log(Qa[i]), math.log(Qa[i + 1])
+        inside_a = bool(useful[i])
+        while b - a > 1e-6:
+            m = 0.5 * (a + b)
+            if is_useful(math.exp(m)) == inside_a:
+                a = m
+            else:
+                b = m
+        return math.exp(0.5 * (a + b))
+
+    ranges = []
+    start = float(Qa[0]) if useful.size and useful[0] else None
+    for i in range(Qa.size - 1):
+        if useful[i] != useful[i + 1]:
+            q = edge(i)
+            if useful[i + 1]:
+                start = q
+            else:
+                ranges.append((start, q))
+                start = None
+    if start is not None:
+        ranges.append((start, float(Qa[-1])))
     return OrificeStudy(
         R,
         S,
@@ -576,6 +613,7 @@ def orifice_study(
         sol.status,
         useful,
         float(qb[0]),
+        tuple(ranges),
     )
 
 

@@ -135,6 +135,16 @@ def test_orifice_study_marks_the_bounce_line_and_useful_range() -> None:
     lo, hi = st.useful_range
     inside = (st.Q >= lo) & (st.Q <= hi)
     assert np.all(st.useful[inside])
+
+    # the range ends are located: the reference is useful just inside, not just outside
+    def useful(q):
+        r = reference_solve(q, 0.2, 15.0)
+        return r.landed and 5 <= r.N <= 14 and r.sigma <= 0.5 and r.T1 <= 3
+
+    assert useful(lo * 1.001)
+    assert not useful(lo * 0.999)
+    assert useful(hi * 0.999)
+    assert not useful(hi * 1.001)
     ok = (st.N >= 5) & (st.N <= 14) & (st.sigma <= 0.5) & (st.T1 <= 3)
     assert np.array_equal(st.useful, ok & (st.status <= Status.LANDED_AFTER_BOUNCE))
     assert "bounce line Q" in str(st)
