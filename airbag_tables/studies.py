@@ -299,15 +299,15 @@ class Risk(Report):
 
 def _sampler(name: str, spec: Any, nominal: float, kind: str, units: str):
     """A function rng, n -> samples in the study's unit, from a distribution spec."""
-    to_ft = to_study_units(name, 1.0, kind, units)  # plain-number unit in study units
+    unit = to_study_units(name, 1.0, kind, units)  # one plain-number unit, in study units
     if spec is None:
         return lambda rng, n: np.full(n, nominal)
     if hasattr(spec, "rvs"):
-        return lambda rng, n: np.asarray(spec.rvs(size=n, random_state=rng), float) * to_ft
+        return lambda rng, n: np.asarray(spec.rvs(size=n, random_state=rng), float) * unit
     if isinstance(spec, (tuple, list)) and len(spec) == 2:
         mean = check_scalar(f"{name}[0] (mean)", spec[0], low=0.0, low_open=True)
         sd = check_scalar(f"{name}[1] (standard deviation)", spec[1], low=0.0)
-        return lambda rng, n: rng.normal(mean, sd, n) * to_ft
+        return lambda rng, n: rng.normal(mean, sd, n) * unit
     value = to_study_units(name, spec, kind, units)
     return lambda rng, n: np.full(n, value)
 

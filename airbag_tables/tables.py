@@ -73,7 +73,7 @@ def _from_smooth(u, N_burst, out, p):
     The peak retardation is at least the retardation at the instant the patch bursts,
     which is known exactly: where that branch is the peak, ``N`` has a kink along the
     burst coordinate that interpolation rounds off from below, and the exact branch
-    restores it (measured: the 99th percentile of the N error falls by a quarter).
+    restores it (measured: the 99th percentile of the N error falls by a fifth).
     """
     for q in range(out.shape[1]):
         out[p, q] = u[q]

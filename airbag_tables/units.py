@@ -26,6 +26,7 @@ from .constants import AMBIENT_PRESSURE_LBF_FT2, GAMMA, GRAVITY_FT_S2, SPEED_OF_
 FT: float = 0.3048  # [m/ft]
 LB: float = 0.45359237  # [kg/lb]
 IN: float = 1.0 / 12.0  # [ft/in]
+LBF: float = 4.4482216152605  # [N/lbf]
 
 #: The study's factor in ``Q = 943.6 a / (B u0)`` (u0 in ft/s) [ft/s].
 Q_FACTOR: float = SPEED_OF_SOUND_FT_S / math.sqrt(GAMMA)
