@@ -698,7 +698,7 @@ def design(
     >>> d.recommended.n, d.recommended.N <= 10, d.recommended.sigma <= 0.4
     (10, True, True)
     """
-    from .tables import open_tables
+    from .tables import default_tables
 
     check_units_system(units)
     problem = Problem(
@@ -730,7 +730,7 @@ def design(
     if problem.max_bags > 100:
         msg = f"`max_bags` must be <= 100, got {problem.max_bags}"
         raise ValueError(msg)
-    tables = open_tables() if tables is None else tables
+    tables = default_tables() if tables is None else tables
     for name in ("k", "alternative_k"):
         value = getattr(problem, name)
         if value is not None:

@@ -859,7 +859,7 @@ def standard_bag(
     >>> bool(hi / lo > 1.5), all(abs(p.N - 8) < 0.01 for p in sb.points)
     (True, True)
     """
-    from .tables import open_tables
+    from .tables import default_tables
 
     check_units_system(units)
     u0 = to_study_units("descent_speed", descent_speed, "speed", units)
@@ -870,7 +870,7 @@ def standard_bag(
     burst_psi = check_scalar("burst_psi", burst_psi, low=0.0)
     max_bags = check_positive_int("max_bags", max_bags)
     num = check_positive_int("num", num)
-    tables = open_tables() if tables is None else tables
+    tables = default_tables() if tables is None else tables
     B = circle_area(D)
     w_lo = check_scalar("loading_range[0]", loading_range[0], low=0.0, low_open=True)
     w_hi = check_scalar("loading_range[1]", loading_range[1], low=w_lo, low_open=True)
@@ -1115,9 +1115,9 @@ def residual_energy_curves(
     >>> bool(np.isinf(c.R_max[1, 0]))
     True
     """
-    from .tables import open_tables
+    from .tables import default_tables
 
-    tables = open_tables() if tables is None else tables
+    tables = default_tables() if tables is None else tables
     S = np.atleast_1d(np.asarray(DEFAULT_LOADINGS if S is None else S, dtype=float))
     N = np.atleast_1d(np.asarray(np.arange(5.0, 15.0) if N is None else N, dtype=float))
     for name, arr in (("S", S), ("N", N)):

@@ -29,6 +29,7 @@ that meet design targets: first on the table, then polished by direct solves.
 from __future__ import annotations
 
 import enum
+import functools
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -979,6 +980,29 @@ def _polish(
     if not (np.all(np.isfinite(f)) and abs(f[0]) <= 0.01 and abs(f[1]) <= 0.001):
         return None
     return _candidate(math.exp(x[0]), math.exp(x[1]), S, k, burst_psi)
+
+
+def default_tables() -> Tables:
+    """The shipped default table, opened once per process and file version.
+
+    The workflows (:func:`airbag_tables.design` and the studies) use it when no table
+    is passed, so that repeated calls do not read and pack the file again; a rebuilt
+    file (another modification time or size) is opened afresh.
+
+    Returns
+    -------
+    Tables
+    """
+    try:
+        st = DEFAULT_TABLE_PATH.stat()
+    except OSError:
+        return open_tables()  # raises the standard message
+    return _open_cached(str(DEFAULT_TABLE_PATH), st.st_mtime_ns, st.st_size)
+
+
+@functools.lru_cache(maxsize=1)
+def _open_cached(path: str, mtime_ns: int, size: int) -> Tables:
+    return open_tables(path)
 
 
 def open_tables(path: str | Path | None = None) -> Tables:

@@ -200,3 +200,20 @@ def test_missing_truncated_foreign_and_old_files(tmp_path) -> None:
 
 def test_axes_order_is_the_grid_order(tables) -> None:
     assert tuple(tables.dataset.N.dims) == AXES
+
+
+def test_default_table_is_opened_once_per_file_version(tmp_path, monkeypatch) -> None:
+    import shutil
+
+    import airbag_tables.tables as tm
+
+    assert tm.default_tables() is tm.default_tables()
+    copy = tmp_path / "t.h5"
+    shutil.copy(tm.DEFAULT_TABLE_PATH, copy)
+    monkeypatch.setattr(tm, "DEFAULT_TABLE_PATH", copy)
+    first = tm.default_tables()
+    assert first.path == copy
+    import os
+
+    os.utime(copy, ns=(0, 10**9))  # "rebuilt": another modification time
+    assert tm.default_tables() is not first
