@@ -200,7 +200,8 @@ def _accumulate(values, ok, first, cnt, w, acc):
 def _interp_range(values, ok, nodes, U, out, source, p0, p1, scratch):
     """Interpolate packed ``values[..., q]`` at transformed points ``U[p0:p1]``.
 
-    Per point: the centred 4-point stencil on every axis; if it touches an unusable
+    Per point: the centred 4-point stencil on every axis (one node on an axis where the
+    point lies on a node); if it touches an unusable
     cell, each axis takes the first 4-point stencil (centred, shifted up, shifted down)
     whose nodes are usable along the axis through every corner of the box, or its 2-point
     interval; if that product still touches one, plain multilinear; else flagged.
@@ -220,6 +221,17 @@ def _interp_range(values, ok, nodes, U, out, source, p0, p1, scratch):
                 n = nd.shape[0]
                 if n == 1:
                     first[ax], cnt[ax] = 0, 1
+                    w[ax, 0] = 1.0
+                    continue
+                # on a node (k = 0, no patch, ...) the stencil is that node alone: the
+                # other weights are exactly 0, and their cells need not be usable
+                at = -1
+                if U[p, ax] == nd[lo[ax]]:
+                    at = lo[ax]
+                elif U[p, ax] == nd[lo[ax] + 1]:
+                    at = lo[ax] + 1
+                if at >= 0:
+                    first[ax], cnt[ax] = at, 1
                     w[ax, 0] = 1.0
                     continue
                 m = 2

@@ -53,6 +53,16 @@ def main() -> None:
     coords = {a: xr.DataArray(pts[a], dims="p") for a in AXES}
     batch_x = best_of(lambda: ds.interp(**coords), 2)
     print(f"100,000 points, Dataset.interp:     {batch_x:8.3f} s    ratio {batch_x / batch:.1f}x")
+    # the basic theory's plane (k = 0, weak patch): on the nodes of two axes
+    plane = {**pts, "k": np.zeros(n), "burst_psi": np.zeros(n)}
+    tables.lookup(*(plane[a] for a in AXES))
+    batch0 = best_of(lambda: tables.lookup(*(plane[a] for a in AXES)), 5)
+    print(f"100,000 points at k = 0, burst 0:   {batch0:8.3f} s")
+    coords0 = {a: xr.DataArray(plane[a], dims="p") for a in AXES}
+    batch0_x = best_of(lambda: ds.interp(**coords0), 2)
+    print(
+        f"  the same, Dataset.interp:         {batch0_x:8.3f} s    ratio {batch0_x / batch0:.1f}x"
+    )
     targets = [
         (13.3, 6.0, 0.3, 0.0, 0.0),
         (8.0, 8.0, 0.35, 0.25, 5.0),
