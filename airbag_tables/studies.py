@@ -17,6 +17,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from tqdm.auto import tqdm
 
 from ._report import Report, fields, plain, table
 from ._validation import check_positive_int, check_scalar
@@ -297,6 +298,12 @@ class Risk(Report):
         )
 
 
+#: Monte Carlo landings per solver call, and the sample size above which a progress bar
+#: shows by default.
+_RISK_BATCH = 20_000
+_RISK_PROGRESS_SAMPLES = 100_000
+
+
 def _sampler(name: str, spec: Any, nominal: float, kind: str, units: str):
     """A function rng, n -> samples in the study's unit, from a distribution spec."""
     unit = to_study_units(name, 1.0, kind, units)  # one plain-number unit, in study units
@@ -327,6 +334,7 @@ def landing_risk(
     k: float = 0.0,
     burst_psi: float = 0.0,
     units: str = "imperial",
+    progress: bool | None = None,
 ) -> Risk:
     """Probability that a bag's landing exceeds its limits, by Monte Carlo.
 
@@ -356,6 +364,8 @@ def landing_risk(
         Fabric stretch [-] and patch burst pressure [psi].
     units : {"imperial", "si"}, optional
         Unit system of plain numbers.
+    progress : bool, optional
+        Show a progress bar; by default for more than 100,000 samples.
 
     Returns
     -------
@@ -395,7 +405,21 @@ def landing_risk(
     m = np.maximum(m, 1e-3 * bag.mass_lb)
     Q0, R0, S0 = parameters(bag)
     f = u / bag.descent_speed_ft_s
-    sol = solve_many(Q0 / f, R0 / f**2, S0 * bag.mass_lb / m, k, burst_psi)
+    show = n > _RISK_PROGRESS_SAMPLES if progress is None else bool(progress)
+    parts = []
+    with tqdm(total=n, unit="landing", disable=not show, desc="Monte Carlo") as bar:
+        for a in range(0, n, _RISK_BATCH):
+            b = min(n, a + _RISK_BATCH)
+            parts.append(
+                solve_many(Q0 / f[a:b], R0 / f[a:b] ** 2, S0 * bag.mass_lb / m[a:b], k, burst_psi)
+            )
+            bar.update(b - a)
+    sol = type(parts[0])(
+        **{
+            name: np.concatenate([getattr(x, name) for x in parts])
+            for name in parts[0].__dataclass_fields__
+        }
+    )
     landed = sol.success
     impact = sol.sigma * u
     over_N = ~landed | (sol.N > N_lim)
