@@ -10,12 +10,13 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
+
+from ._report import plain as _plain
 
 _PARAMS_HELP = {
     "Q": "orifice parameter a c/(B u0 sqrt(gamma)) [-]",
@@ -24,15 +25,6 @@ _PARAMS_HELP = {
     "k": "linear fabric stretch, 0 = inextensible [-] (default 0)",
     "burst_psi": "patch burst pressure, gauge [psi] (default 0: very weak patch)",
 }
-
-
-def _plain(value: Any) -> Any:
-    """JSON-friendly value: NaN becomes null, numpy scalars become Python numbers."""
-    if hasattr(value, "item"):
-        value = value.item()
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
 
 
 def _emit(
