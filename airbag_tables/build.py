@@ -30,7 +30,7 @@ from ._version import __version__
 from .constants import REFERENCE
 from .grid import AXES, DEFAULT_GRID, Grid
 from .model import burst_pressure_ratio
-from .schema import SCHEMA_VERSION, variable_attrs
+from .schema import GRADE_UNCHECKED, SCHEMA_VERSION, variable_attrs
 from .solver import (
     ATOL,
     MAX_STEPS,
@@ -63,6 +63,10 @@ BLOCK_LINES: int = 128
 #: is no longer one interval there.
 Q_BOUNCE_SEARCH_FACTOR: float = 1.0
 INT_VARS: tuple[str, ...] = ("status", "bounces", "lifted")
+#: Dimensions of ``lookup_grade``: the cells between the lookup table's nodes.
+CELL_DIMS: tuple[str, ...] = ("xi_cell", "R_cell", "S_cell", "k_cell", "eta_cell")
+#: Midpoints per joblib task of the cell check.
+CHECK_POINTS: int = 16384
 _INT_DTYPES = {"status": np.int8, "bounces": np.int16, "lifted": np.int8}
 
 
@@ -83,6 +87,8 @@ class BuildSummary:
     resumed_blocks: int = 0
     up_to_date: bool = False
     peak_memory_mb: float = field(default=0.0)
+    checked_cells: int = 0
+    rough_cells: int = 0
 
     def report(self) -> str:
         """Aligned human-readable summary."""
@@ -97,6 +103,8 @@ class BuildSummary:
             f"file size  {self.file_size / 1e6:.1f} MB",
             f"memory     {self.peak_memory_mb:.0f} MB peak (this process)",
             "status     " + ", ".join(f"{k} {v}" for k, v in self.status_counts.items()),
+            f"checked    {self.checked_cells} lookup cells at their midpoints, "
+            f"{self.rough_cells} rough (solved directly by a lookup)",
         ]
         return "\n".join(lines)
 
@@ -259,6 +267,55 @@ def _load_blocks(folder: Path, kind: str, n_blocks: int) -> dict[int, dict[str, 
     return done
 
 
+def _solve_points(chunk: int, points: dict[str, np.ndarray]) -> tuple[int, dict[str, np.ndarray]]:
+    sol = solve_many(*(points[name] for name in AXES))
+    return chunk, {"N": sol.N, "sigma": sol.sigma, "T1": sol.T1, "status": sol.status}
+
+
+def check_cells(ds: Any, path: Path, *, progress: bool = True) -> np.ndarray:
+    """Check the lookup in every landed-side cell next to the useful region.
+
+    Solves the midpoint of each cell directly, in parallel under the joblib
+    configuration in force, and grades the cell by the lookup's error there
+    (:meth:`Tables.grade_cells`).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The table, without ``lookup_grade``.
+    path : Path
+        Where it will be written (for messages).
+    progress : bool, optional
+        Show a progress bar.
+
+    Returns
+    -------
+    ndarray of uint8
+        ``lookup_grade`` over :data:`CELL_DIMS`.
+    """
+    from joblib import Parallel, delayed
+    from tqdm.auto import tqdm
+
+    from .tables import Tables
+
+    tables = Tables(ds, path)
+    cells, points = tables.cell_midpoints()
+    todo = np.flatnonzero(np.isfinite(points["Q"]) & np.isfinite(points["burst_psi"]))
+    chunks = np.array_split(todo, max(1, -(-todo.size // CHECK_POINTS)))
+    solved = {name: np.full(len(cells), np.nan) for name in ("N", "sigma", "T1")}
+    solved["status"] = np.full(len(cells), -1, dtype=np.int8)
+    runner = Parallel(return_as="generator_unordered", batch_size=1)
+    bar = tqdm(total=todo.size, unit="cell", unit_scale=True, desc="checking", disable=not progress)
+    with bar:
+        for i, res in runner(
+            delayed(_solve_points)(i, {a: points[a][c] for a in AXES}) for i, c in enumerate(chunks)
+        ):
+            for name, v in res.items():
+                solved[name][chunks[i]] = v
+            bar.update(chunks[i].size)
+    return tables.grade_cells(cells, points, solved)
+
+
 def git_commit() -> str:
     """The source tree's git commit (with ``-dirty`` for local changes), or ``unknown``."""
     root = Path(__file__).resolve().parent.parent
@@ -362,6 +419,7 @@ def _encoding(grid: Grid) -> dict[str, dict[str, Any]]:
     enc["burst_threshold_psi"] = {**gz}
     for name in (*LANDED_VARS, "status_landed"):
         enc[name] = {**gz, "chunksizes": (len(grid.xi), r, s, 1, 1)}
+    enc["lookup_grade"] = {**gz}
     return enc
 
 
@@ -543,7 +601,10 @@ def build(
         return len(arrays["status"]) if kind == "cells" else len(arrays["status_landed"])
 
     cluster = client = None
-    if backend == "dask" and todo:
+    config = {"backend": backend, "n_jobs": jobs}
+    if backend == "dask":
+        config = {"backend": "dask"}
+    if backend == "dask":
         from distributed import Client, LocalCluster
 
         if scheduler is None:
@@ -565,9 +626,6 @@ def build(
         )
         with bar:
             if todo:
-                config = {"backend": backend, "n_jobs": jobs}
-                if backend == "dask":
-                    config = {"backend": "dask"}
                 with parallel_config(**config):
                     runner = Parallel(
                         return_as="generator_unordered",
@@ -582,20 +640,25 @@ def build(
                         done[kind][block] = arrays
                         bar.update(cells_of(kind, arrays))
                         solved_now += cells_of(kind, arrays)
+        arrays = {
+            name: np.concatenate([done["cells"][b][name] for b in range(n_blocks)])
+            for name in FLOAT_VARS + INT_VARS
+        }
+        for name in ("Q_bounce", *LANDED_VARS, "status_landed"):
+            arrays[name] = np.concatenate([done["lines"][b][name] for b in range(n_line_blocks)])
+        arrays["burst_threshold_psi"] = thresholds
+        ds = to_dataset(grid, arrays)
+        with parallel_config(**config):
+            grade = check_cells(ds, out, progress=progress)
     finally:
         if client is not None:
             client.close()
         if cluster is not None:
             cluster.close()
 
-    arrays = {
-        name: np.concatenate([done["cells"][b][name] for b in range(n_blocks)])
-        for name in FLOAT_VARS + INT_VARS
-    }
-    for name in ("Q_bounce", *LANDED_VARS, "status_landed"):
-        arrays[name] = np.concatenate([done["lines"][b][name] for b in range(n_line_blocks)])
-    arrays["burst_threshold_psi"] = thresholds
-    ds = to_dataset(grid, arrays)
+    from .tables import ROUGH_GRADE
+
+    ds["lookup_grade"] = (CELL_DIMS, grade, variable_attrs("lookup_grade"))
     write_table(ds, out)
     shutil.rmtree(folder, ignore_errors=True)
     counts = {s.name: int(np.count_nonzero(arrays["status"] == s)) for s in Status}
@@ -608,4 +671,6 @@ def build(
         out.stat().st_size,
         resumed_blocks=resumed,
         peak_memory_mb=_peak_memory_mb(),
+        checked_cells=int(np.count_nonzero(grade != GRADE_UNCHECKED)),
+        rough_cells=int(np.count_nonzero((grade > ROUGH_GRADE) & (grade != GRADE_UNCHECKED))),
     )

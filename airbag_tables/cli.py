@@ -108,7 +108,9 @@ def _run_lookup(args: argparse.Namespace) -> int:
     from .tables import Source, open_tables
 
     tables = open_tables(args.table)
-    res = tables.lookup(args.Q, args.R, args.S, args.k, args.burst_psi, direct=args.direct)
+    res = tables.lookup(
+        args.Q, args.R, args.S, args.k, args.burst_psi, direct=args.direct, refine=args.refine
+    )
     src = Source(int(res.source))
     rows = [(n, getattr(res, n), u, lab) for n, lab, u in _RESULT_ROWS]
     _emit(
@@ -509,6 +511,13 @@ def build_parser() -> argparse.ArgumentParser:
         "--direct",
         action="store_true",
         help="solve directly when outside the table or next to the bounce line",
+    )
+    p.add_argument(
+        "--no-refine",
+        dest="refine",
+        action="store_false",
+        help="table only: do not solve points in cells whose checked error is above "
+        "half the lookup tolerance (faster; source ROUGH)",
     )
     _add_table(p)
     _add_json(p)

@@ -60,3 +60,7 @@ DESCENT_SPEED_RANGE_FT_S: tuple[float, float] = (15.0, 30.0)
 MAX_WIND_FT_S: float = 6.0
 #: Descent-speed rise when 3 of 8 parachutes fail (the study's example) [-].
 PARACHUTE_FAILURE_SPEED_FACTOR: float = 1.2
+
+#: Accuracy the table lookup keeps inside the useful region (99th percentile): the
+#: relative error in N and the absolute errors in sigma and T1 [-].
+LOOKUP_TOLERANCE: dict[str, float] = {"N": 0.005, "sigma": 0.005, "T1": 0.01}

@@ -7,7 +7,17 @@ datasets, the HDF5 tables and exports alike.
 from __future__ import annotations
 
 #: Version of the table layout; bump when variables, dimensions or meanings change.
-SCHEMA_VERSION: int = 1
+SCHEMA_VERSION: int = 2
+
+#: ``lookup_grade`` of a landed-side cell: the lookup error at its midpoint over the
+#: tolerance (:data:`.limits.LOOKUP_TOLERANCE`), times ``GRADE_SCALE``, rounded up and
+#: at most 250; or one of the two codes below.
+GRADE_SCALE: int = 10
+#: Grade of a cell away from the useful region, not checked.
+GRADE_UNCHECKED: int = 254
+#: Grade of a cell where the lookup fails at the midpoint (no value, or a value where
+#: the load does not land in one stroke).
+GRADE_FAILED: int = 255
 
 _GLOSSARY: dict[str, tuple[str, str]] = {
     # name: (units, long_name)
@@ -34,6 +44,11 @@ _GLOSSARY: dict[str, tuple[str, str]] = {
     "T1_landed": ("1", "compression time ratio on the landed side of the bounce line"),
     "residual_energy_landed": ("1", "residual energy on the landed side of the bounce line"),
     "status_landed": ("1", "outcome on the landed side of the bounce line (-1: no landing)"),
+    "lookup_grade": (
+        "1",
+        "lookup error at the landed-side cell's midpoint over the tolerance, times 10 "
+        "(254: not checked, away from the useful region; 255: the lookup fails there)",
+    ),
     "lifted": ("1", "the bag lifts the load again after impact (1) or not (0)"),
     "status": ("1", "outcome of the integration"),
     "T": ("1", "non-dimensional time u0 t / h0"),

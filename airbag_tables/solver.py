@@ -32,7 +32,7 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from . import model
 from ._validation import broadcast_inputs, check_positive_int, check_scalar
@@ -513,24 +513,48 @@ def integrate(
 
 
 @njit(cache=True)
+def _integrate_one(j, Q, R, S, k, P_burst, rtol, atol, t_max, max_steps, out_f, out_i, dummy, res):
+    """Point ``j`` of a batch, its results written to column ``j`` of ``out_f``, ``out_i``."""
+    st, _ = integrate(
+        Q[j], R[j], S[j], k[j], P_burst[j], rtol, atol, t_max, max_steps, False, dummy, res
+    )
+    out_f[0, j] = res[_N] if st <= 1 else np.nan
+    out_f[1, j] = res[_SIGMA]
+    out_f[2, j] = res[_T1]
+    out_f[3, j] = res[_P1]
+    out_f[4, j] = res[_ERES]
+    out_f[5, j] = res[_PPEAK] if st <= 1 else np.nan
+    out_f[6, j] = res[_NFLOW] if st <= 1 else np.nan
+    out_i[0, j] = st
+    out_i[1, j] = int(res[_BOUNCES])
+    out_i[2, j] = 1 if res[_LIFTED] == 1.0 else 0
+    out_i[3, j] = int(res[_NSTEPS])
+
+
+@njit(cache=True)
 def _integrate_batch(Q, R, S, k, P_burst, rtol, atol, t_max, max_steps, out_f, out_i):
     dummy = np.empty((1, 4))
     res = np.empty(N_RESULTS)
     for j in range(Q.shape[0]):
-        st, _ = integrate(
-            Q[j], R[j], S[j], k[j], P_burst[j], rtol, atol, t_max, max_steps, False, dummy, res
+        _integrate_one(
+            j, Q, R, S, k, P_burst, rtol, atol, t_max, max_steps, out_f, out_i, dummy, res
         )
-        out_f[0, j] = res[_N] if st <= 1 else np.nan
-        out_f[1, j] = res[_SIGMA]
-        out_f[2, j] = res[_T1]
-        out_f[3, j] = res[_P1]
-        out_f[4, j] = res[_ERES]
-        out_f[5, j] = res[_PPEAK] if st <= 1 else np.nan
-        out_f[6, j] = res[_NFLOW] if st <= 1 else np.nan
-        out_i[0, j] = st
-        out_i[1, j] = int(res[_BOUNCES])
-        out_i[2, j] = 1 if res[_LIFTED] == 1.0 else 0
-        out_i[3, j] = int(res[_NSTEPS])
+
+
+#: Points per thread task of :func:`_integrate_batch_parallel`.
+_PARALLEL_CHUNK = 64
+
+
+@njit(cache=True, parallel=True)
+def _integrate_batch_parallel(Q, R, S, k, P_burst, rtol, atol, t_max, max_steps, out_f, out_i):
+    n = Q.shape[0]
+    for c in prange((n + _PARALLEL_CHUNK - 1) // _PARALLEL_CHUNK):
+        dummy = np.empty((1, 4))
+        res = np.empty(N_RESULTS)
+        for j in range(_PARALLEL_CHUNK * c, min(_PARALLEL_CHUNK * (c + 1), n)):
+            _integrate_one(
+                j, Q, R, S, k, P_burst, rtol, atol, t_max, max_steps, out_f, out_i, dummy, res
+            )
 
 
 @njit(cache=True)
@@ -607,7 +631,7 @@ def _kernels(law: FabricLaw) -> tuple[Any, Any, Any]:
     bindings: dict[str, Any] = {"fabric_area": law.area, "fabric_area_slope": law.slope}
     for func in (model.derivatives, model.retardation, model.residual_energy):
         bindings[func.__name__] = _rejit(func, bindings)
-    for func in (_event_value, _eval, _locate, integrate, _integrate_batch):
+    for func in (_event_value, _eval, _locate, integrate, _integrate_one, _integrate_batch):
         bindings[func.__name__] = _rejit(func, bindings)
     return bindings["integrate"], bindings["_integrate_batch"], bindings["retardation"]
 
@@ -946,6 +970,7 @@ def solve_many(
     atol: float = ATOL,
     t_max: float = T_MAX,
     max_steps: int = MAX_STEPS,
+    parallel: bool = False,
 ) -> Solutions:
     """Integrate many landings; arguments broadcast like numpy arrays.
 
@@ -957,6 +982,10 @@ def solve_many(
         A custom fabric law (then ``k`` must be 0).
     rtol, atol, t_max, max_steps
         Integrator options, as in :func:`solve`.
+    parallel : bool, optional
+        Spread the points over numba's threads (linear fabric law only; a custom law
+        runs on one thread). Leave it off inside worker processes that already share
+        the cores, as the table build's are.
 
     Returns
     -------
@@ -996,7 +1025,8 @@ def solve_many(
     P_burst = burst_pressure_ratio(flat["burst_psi"])
     inputs = (flat["Q"], flat["R"], flat["S"], flat["k"], P_burst)
     options = (float(rtol), float(atol), float(t_max), int(max_steps), out_f, out_i)
-    _kernels(law)[1](*inputs, *options)
+    kernel = _integrate_batch_parallel if parallel and law is LINEAR_FABRIC else _kernels(law)[1]
+    kernel(*inputs, *options)
     return Solutions(
         Q=arrays["Q"],
         R=arrays["R"],

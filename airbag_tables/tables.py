@@ -41,9 +41,9 @@ from numba import njit, prange
 from ._validation import broadcast_inputs, check_scalar
 from .build import DEFAULT_TABLE_PATH
 from .grid import AXES, DOMAIN, Grid
-from .limits import USEFUL
+from .limits import LOOKUP_TOLERANCE, USEFUL
 from .model import burst_pressure_ratio, retardation
-from .schema import SCHEMA_VERSION
+from .schema import GRADE_FAILED, GRADE_SCALE, GRADE_UNCHECKED, SCHEMA_VERSION
 from .solver import Status, solve, solve_many
 
 #: Quantities returned by a lookup, in the order of the packed value array.
@@ -95,9 +95,10 @@ class Source(enum.IntEnum):
 
     CUBIC = 0
     LINEAR = 1
-    SOLVED = 2
-    INVALID = 3
-    BOUNCES = 4
+    ROUGH = 2
+    SOLVED = 3
+    INVALID = 4
+    BOUNCES = 5
 
     @property
     def message(self) -> str:
@@ -107,6 +108,10 @@ class Source(enum.IntEnum):
             Source.LINEAR: (
                 "interpolated, linear along an axis next to cells with no landing; lower accuracy"
             ),
+            Source.ROUGH: (
+                "interpolated in a cell whose checked error is above half the lookup "
+                "tolerance; solved directly unless refine=False (airbag lookup --no-refine)"
+            ),
             Source.SOLVED: "solved directly",
             Source.INVALID: "not available",
             Source.BOUNCES: (
@@ -115,6 +120,19 @@ class Source(enum.IntEnum):
                 "solve directly (direct=True, airbag lookup --direct)"
             ),
         }[self]
+
+
+# the codes as plain integers, for the compiled pipeline
+_CUBIC, _LINEAR, _ROUGH = int(Source.CUBIC), int(Source.LINEAR), int(Source.ROUGH)
+_INVALID, _BOUNCES = int(Source.INVALID), int(Source.BOUNCES)
+
+#: Cells graded above this (half the tolerance) are ``Source.ROUGH``: measured over
+#: 2,000 random useful bags, this keeps the 99th percentile inside the tolerance with a
+#: margin of about a third (README, "Lookup accuracy and speed").
+ROUGH_GRADE: int = GRADE_SCALE // 2
+#: Cells are checked where a corner lies in the useful region widened by these margins:
+#: N_min lower, N_max higher [g], sigma_max and T1_max higher [-].
+CHECK_MARGIN: tuple[float, float, float, float] = (1.5, 2.0, 0.1, 0.5)
 
 
 class TableError(Exception):
@@ -253,13 +271,13 @@ def _interp_range(values, ok, nodes, U, out, source, p0, p1, scratch):
             if _accumulate(values, ok, first, cnt, w, acc):
                 for q in range(nq):
                     out[p, q] = acc[q]
-                source[p] = 0 if all_cubic else 1
+                source[p] = _CUBIC if all_cubic else _LINEAR
                 done = True
                 break
         if not done:
             for q in range(nq):
                 out[p, q] = np.nan
-            source[p] = 3
+            source[p] = _INVALID
 
 
 @njit(cache=True)
@@ -275,16 +293,20 @@ def _scratch():
 
 
 @njit(cache=True)
-def _pipeline_range(bt, qb, land, b_max, log_q_max, log_sk, U, out, source, log_qb, p0, p1):
+def _pipeline_range(
+    bt, qb, land, grade, b_max, log_q_max, log_sk, U, out, source, log_qb, p0, p1
+):  # fmt: skip
     """The three lookup stages for points ``p0:p1`` of ``U`` (log Q, log R, log S, k, burst).
 
     ``bt``, ``qb``, ``land`` are (values, ok, nodes) of the burst threshold, the bounce
-    line and the landed-side table. Codes as :class:`Source`; 4 is "bounces". ``log_qb``
-    receives log Q of the bounce line at each point's (R, S, k, burst) (NaN if none).
-    ``log_sk`` says whether the S and k columns of ``U`` are logarithms.
+    line and the landed-side table; ``grade`` the landed-side cells' ``lookup_grade``.
+    Codes as :class:`Source`. ``log_qb`` receives log Q of the bounce line at each
+    point's (R, S, k, burst) (NaN if none). ``log_sk`` says whether the S and k columns
+    of ``U`` are logarithms.
     """
     nq = out.shape[1]
     scratch = _scratch()
+    lo = scratch[3]
     V = np.empty((1, 5))
     o1 = np.empty((1, 1))
     s1 = np.empty(1, dtype=np.int8)
@@ -298,31 +320,35 @@ def _pipeline_range(bt, qb, land, b_max, log_q_max, log_sk, U, out, source, log_
         code = s1[0]
         cap = min(math.exp(o1[0, 0]), b_max)
         eta = U[p, 4] / cap if U[p, 4] > 0.0 else 0.0
-        beyond = code == 3 or not (eta <= 1.0 + 1e-12)  # eta > 1: the patch never bursts
+        beyond = code == _INVALID or not (eta <= 1.0 + 1e-12)  # eta > 1: never bursts
         xi = 0.0
         log_qb[p] = np.nan
         if not beyond:
             V[0, 4] = min(max(eta, 0.0), 1.0)
             _interp_range(qb[0], qb[1], qb[2], V, o1, s1, 0, 1, scratch)
             code = max(code, s1[0])
-            if s1[0] != 3:
+            if s1[0] != _INVALID:
                 log_qb[p] = o1[0, 0]
             xi = (U[p, 0] - o1[0, 0]) / (log_q_max - o1[0, 0])
-            beyond = s1[0] == 3 or not (xi >= 0.0)  # NaN: no landing on the line
+            beyond = s1[0] == _INVALID or not (xi >= 0.0)  # NaN: no landing on the line
         if not beyond:
             V[0, 0] = min(max(xi, 0.0), 1.0)
             _interp_range(land[0], land[1], land[2], V, o4, s1, 0, 1, scratch)
-            beyond = s1[0] == 3
+            beyond = s1[0] == _INVALID
             code = max(code, s1[0])
         if beyond:
             for q in range(nq):
                 out[p, q] = np.nan
-            source[p] = 4
+            source[p] = _BOUNCES
         else:
             S = math.exp(U[p, 2]) if log_sk[0] else U[p, 2]
             k = math.exp(U[p, 3]) if log_sk[1] else U[p, 3]
             N_burst = retardation(burst_pressure_ratio(U[p, 4]), S, k)
             _from_smooth(o4[0], N_burst, out, p)
+            # the cell of the landed-side table (``lo``, left by the last stage)
+            g = grade[lo[0], lo[1], lo[2], lo[3], lo[4]]
+            if g > ROUGH_GRADE and g != GRADE_UNCHECKED:
+                code = _ROUGH
             source[p] = code
 
 
@@ -334,7 +360,7 @@ _CHUNK = 4096
 def _pipeline_parallel(
     bt_v, bt_ok, b0, b1, b2, b3, b4,
     qb_v, qb_ok, q0, q1, q2, q3, q4,
-    la_v, la_ok, l0, l1, l2, l3, l4,
+    la_v, la_ok, l0, l1, l2, l3, l4, grade,
     b_max, log_q_max, log_sk, U, out, source, log_qb,
 ):  # fmt: skip
     # arrays one by one: numba's parallel loops take no nested tuples of arrays
@@ -345,7 +371,7 @@ def _pipeline_parallel(
             (bt_v, bt_ok, (b0, b1, b2, b3, b4)),
             (qb_v, qb_ok, (q0, q1, q2, q3, q4)),
             (la_v, la_ok, (l0, l1, l2, l3, l4)),
-            b_max, log_q_max, log_sk, U, out, source, log_qb, c * _CHUNK,
+            grade, b_max, log_q_max, log_sk, U, out, source, log_qb, c * _CHUNK,
             min(n, (c + 1) * _CHUNK),
         )  # fmt: skip
 
@@ -492,9 +518,21 @@ class Tables:
         landed = _landed_values(dataset)
         landed[dataset["status_landed"].values != Status.LANDED] = np.nan
         self._land = stage(_to_smooth(landed), xi_nodes, R_nodes, S_nodes, k_nodes, eta_nodes)
+        # the checked error of every landed-side cell (a table being built has none yet)
+        if "lookup_grade" in dataset:
+            grade = dataset["lookup_grade"].values.astype(np.uint8)
+        else:
+            grade = np.full(self.cell_shape, GRADE_UNCHECKED, dtype=np.uint8)
+        self._grade = np.ascontiguousarray(grade)
         self._b_max = self.grid.axis("burst_psi").values[-1]
         self._log_sk = np.array([self.grid.axis(a).scale == "log" for a in ("S", "k")])
         self._log_q_max = math.log(self.grid.axis("Q").values[-1])
+
+    @property
+    def cell_shape(self) -> tuple[int, ...]:
+        """Cells of the landed-side table along (xi, R, S, k, eta); an axis of one node is
+        one cell."""
+        return tuple(max(len(nodes) - 1, 1) for nodes in self._land[2])
 
     def __repr__(self) -> str:
         ranges = ", ".join(f"{a.name} {a.values[0]:g}..{a.values[-1]:g}" for a in self.grid.axes)
@@ -538,8 +576,15 @@ class Tables:
         burst_psi: Any = 0.0,
         *,
         direct: bool = False,
+        refine: bool = True,
     ) -> Lookup:
         """Interpolate N, sigma, T1 and residual energy at the given bags.
+
+        Every cell of the table next to the useful region was checked at build time
+        against a direct solve at its midpoint. Points in the cells whose error there is
+        above half the lookup tolerance (:data:`.limits.LOOKUP_TOLERANCE`) are solved
+        directly (``Source.SOLVED``); ``refine=False`` returns their interpolated values
+        as ``Source.ROUGH`` instead.
 
         Parameters
         ----------
@@ -553,6 +598,10 @@ class Tables:
             Solve directly the points outside the table and those whose
             neighbourhood bounced or never landed, instead of raising or returning
             NaN.
+        refine : bool, optional
+            Solve directly the points in cells whose checked error is above half the
+            tolerance (the default). ``False`` keeps the lookup table-only: faster,
+            and the 99th percentile of the error about doubles (README).
 
         Returns
         -------
@@ -575,7 +624,7 @@ class Tables:
         (7.513, 0.2333, 'CUBIC')
         """
         if not direct and all(isinstance(x, (int, float)) for x in (Q, R, S, k, burst_psi)):
-            fast = self._lookup_scalar(Q, R, S, k, burst_psi)
+            fast = self._lookup_scalar(Q, R, S, k, burst_psi, refine=refine)
             if fast is not None:
                 return fast
         arrays = broadcast_inputs(
@@ -599,6 +648,19 @@ class Tables:
             o, s = self._interpolate(U, parallel=True)
             out[idx] = o
             source[idx] = s
+        if refine:
+            need = np.flatnonzero(source == Source.ROUGH)
+            if need.size:
+                sol = solve_many(*(flat[name][need] for name in AXES), parallel=need.size >= 256)
+                # a point the table put on the landed side may rebound when solved: then
+                # it is beyond the bounce line, as the table would say elsewhere
+                one_stroke = sol.status == Status.LANDED
+                keep = one_stroke | (direct & sol.success)
+                for j, name in enumerate(LOOKUP_VARS):
+                    out[need, j] = np.where(keep, getattr(sol, name), np.nan)
+                source[need] = np.where(
+                    keep, Source.SOLVED, np.where(sol.bounces > 0, Source.BOUNCES, Source.INVALID)
+                )
         if direct:
             need = np.flatnonzero(source >= Source.INVALID)
             if need.size:
@@ -623,12 +685,12 @@ class Tables:
         rest = (self._b_max, self._log_q_max, self._log_sk, U, out, source, log_qb)
         if parallel and n >= 2 * _CHUNK:
             flat = [x for v, ok, nodes in (self._bt, self._qb, self._land) for x in (v, ok, *nodes)]
-            _pipeline_parallel(*flat, *rest)
+            _pipeline_parallel(*flat, self._grade, *rest)
         else:
-            _pipeline_range(self._bt, self._qb, self._land, *rest, 0, n)
+            _pipeline_range(self._bt, self._qb, self._land, self._grade, *rest, 0, n)
         return out, source
 
-    def _lookup_scalar(self, *values: float) -> Lookup | None:
+    def _lookup_scalar(self, *values: float, refine: bool) -> Lookup | None:
         """One point from Python floats, without array overhead; None to take the long way."""
         U = np.empty((1, 5))
         for j, (a, x) in enumerate(zip(self.grid.axes, values, strict=True)):
@@ -641,9 +703,121 @@ class Tables:
                 return None
             U[0, j] = math.log(x) if a.scale == "log" else x
         o, src = self._interpolate(U, parallel=False)
+        if refine and src[0] == Source.ROUGH:
+            return None  # solved by the array path
         return Lookup(
             *(np.asarray(o[0, j]) for j in range(len(LOOKUP_VARS))), source=np.asarray(src[0])
         )
+
+    # --- the build-time check of every cell ----------------------------------------
+
+    def cell_midpoints(self) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+        """The landed-side cells next to the useful region, and the bag at each midpoint.
+
+        A cell is next to the useful region when one of its corners lies in the useful
+        region widened by :data:`CHECK_MARGIN`. Its midpoint is the middle of the cell
+        in the lookup's coordinates (xi, log R, log S, k, eta), where the error of
+        interpolation is largest, mapped to a bag through the table's own bounce line
+        and burst threshold, as a lookup maps it back.
+
+        Returns
+        -------
+        cells : ndarray of int64, shape (m, 5)
+            Cell indices along (xi, R, S, k, eta).
+        points : dict of str to ndarray
+            ``Q``, ``R``, ``S``, ``k``, ``burst_psi`` of the midpoints, [-] and [psi];
+            Q is NaN where the table has no bounce line there.
+        """
+        values, _, nodes = self._land
+        v = values.astype(np.float64)
+        with np.errstate(invalid="ignore", over="ignore"):
+            N = np.exp(v[..., 0]) - 1.0
+            sigma = np.sqrt(np.maximum(v[..., 1], 0.0))
+            T1 = np.exp(v[..., 2])
+        n_lo, n_hi, s_hi, t_hi = CHECK_MARGIN
+        near = (
+            (N >= USEFUL.N_min - n_lo)
+            & (N <= USEFUL.N_max + n_hi)
+            & (sigma <= USEFUL.sigma_max + s_hi)
+            & (T1 <= USEFUL.T1_max + t_hi)
+        )
+        for ax in range(5):  # a cell is near when one of its corners is
+            if near.shape[ax] > 1:
+                near = np.logical_or(
+                    near.take(range(near.shape[ax] - 1), axis=ax),
+                    near.take(range(1, near.shape[ax]), axis=ax),
+                )
+        cells = np.argwhere(near)
+        W = np.empty((len(cells), 5))
+        for ax in range(5):
+            nd = nodes[ax]
+            i = cells[:, ax]
+            W[:, ax] = nd[i] if len(nd) == 1 else 0.5 * (nd[i] + nd[i + 1])
+        m = len(W)
+        scratch = _scratch()
+        out = np.empty((m, 1))
+        src = np.empty(m, dtype=np.int8)
+        V = W.copy()
+        V[:, 0] = 0.0
+        V[:, 4] = 0.0
+        _interp_range(*self._bt, V, out, src, 0, m, scratch)
+        cap = np.minimum(np.exp(out[:, 0]), self._b_max)
+        V[:, 4] = W[:, 4]
+        _interp_range(*self._qb, V, out, src, 0, m, scratch)
+        log_qb = np.where(src == _INVALID, np.nan, out[:, 0])
+        points = {
+            "Q": np.exp(log_qb + W[:, 0] * (self._log_q_max - log_qb)),
+            "R": np.exp(W[:, 1]),
+            "S": np.exp(W[:, 2]) if self._log_sk[0] else W[:, 2],
+            "k": np.exp(W[:, 3]) if self._log_sk[1] else W[:, 3],
+            "burst_psi": W[:, 4] * cap,
+        }
+        return cells, points
+
+    def grade_cells(
+        self, cells: np.ndarray, points: dict[str, np.ndarray], solved: dict[str, np.ndarray]
+    ) -> np.ndarray:
+        """``lookup_grade`` of every landed-side cell from direct solves at midpoints.
+
+        Parameters
+        ----------
+        cells, points : ndarray, dict
+            As returned by :meth:`cell_midpoints`.
+        solved : dict of str to ndarray
+            ``N`` [g], ``sigma``, ``T1`` [-] and ``status`` of direct solves at the
+            points (anything where Q is NaN).
+
+        Returns
+        -------
+        ndarray of uint8, shape :attr:`cell_shape`
+            ``ceil(GRADE_SCALE * max(err_N / tol_N, err_sigma / tol_sigma,
+            err_T1 / tol_T1))`` (at most 250), ``GRADE_UNCHECKED`` away from the useful
+            region, ``GRADE_FAILED`` where the lookup fails at the midpoint.
+        """
+        grade = np.full(self.cell_shape, GRADE_UNCHECKED, dtype=np.uint8)
+        g = np.full(len(cells), GRADE_FAILED, dtype=np.uint8)
+        with np.errstate(invalid="ignore"):
+            arrays = {a: np.asarray(points[a], dtype=np.float64) for a in AXES}
+            inside = np.isfinite(arrays["Q"]) & self._inside(arrays)
+        idx = np.flatnonzero(inside)
+        look = self.lookup(*(arrays[a][idx] for a in AXES), refine=False)
+        one_stroke = np.asarray(solved["status"])[idx] == Status.LANDED
+        tol = LOOKUP_TOLERANCE
+        with np.errstate(invalid="ignore", divide="ignore"):
+            ratio = np.maximum.reduce(
+                [
+                    np.abs(look.N / solved["N"][idx] - 1.0) / tol["N"],
+                    np.abs(look.sigma - solved["sigma"][idx]) / tol["sigma"],
+                    np.abs(look.T1 - solved["T1"][idx]) / tol["T1"],
+                ]
+            )
+        both = look.valid & one_stroke & np.isfinite(ratio)
+        g_idx = np.full(idx.size, GRADE_FAILED, dtype=np.uint8)
+        g_idx[both] = np.minimum(np.ceil(GRADE_SCALE * ratio[both]), 250).astype(np.uint8)
+        g_idx[~look.valid & ~one_stroke] = 0  # both say: no one-stroke landing here
+        g[idx] = g_idx
+        grade[tuple(cells.T)] = g
+        return grade
 
     def bounce_line(self, R: Any, S: Any, k: Any = 0.0, burst_psi: Any = 0.0) -> np.ndarray:
         """Orifice parameter of the bounce line, interpolated from the table.
@@ -681,7 +855,8 @@ class Tables:
         q = self.grid.axis("Q").array
         r = self.grid.axis("R").array
         QQ, RR = np.meshgrid(q, r, indexing="ij")
-        res = self.lookup(QQ, RR, S, k, burst_psi)
+        # table only: the inversions polish their answers by direct solves
+        res = self.lookup(QQ, RR, S, k, burst_psi, refine=False)
         return q, r, res
 
     def _check_scalars(self, S: float, k: float, burst_psi: float) -> tuple[float, float, float]:
@@ -957,7 +1132,7 @@ def _polish(
         q, r = math.exp(z[0]), math.exp(z[1])
         res = None
         if lo[0] <= z[0] <= hi[0] and lo[1] <= z[1] <= hi[1]:
-            res = tables._lookup_scalar(q, r, S, k, burst_psi)  # the fast one-point path
+            res = tables._lookup_scalar(q, r, S, k, burst_psi, refine=False)  # fast, one point
         if res is None or not res.valid:
             res = tables.lookup(q, r, S, k, burst_psi, direct=True)
         return np.array([float(res.N) - N_t, float(res.sigma) - s_t])

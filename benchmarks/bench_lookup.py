@@ -4,6 +4,8 @@ Times, warm, on the shipped table: one point through ``Tables.lookup``; a batch 
 100,000 random points; the same batch through ``xarray.Dataset.interp`` (linear, the
 baseline a user would otherwise pick; it neither masks bounced cells nor interpolates
 in log coordinates); and ``Tables.invert`` including its polish by direct solves.
+Lookups are timed as they come by default (points in rough cells solved directly) and
+table only (``refine=False``).
 
 Run:  python benchmarks/bench_lookup.py
 """
@@ -15,7 +17,7 @@ import time
 import numpy as np
 import xarray as xr
 
-from airbag_tables import open_tables
+from airbag_tables import Source, open_tables
 from airbag_tables.grid import AXES
 
 
@@ -43,16 +45,45 @@ def main() -> None:
             else rng.uniform(lo, hi, n)
         )
     tables.lookup(1.38, 0.179, 22.2)
-    one = best_of(lambda: tables.lookup(1.38, 0.179, 22.2, 0.1, 2.0), 2000)
-    print(f"one point, Tables.lookup:           {one * 1e6:8.1f} us   (target <= 50 us)")
+    for bag in ((1.38, 0.179, 22.2, 0.1, 2.0), (1.38, 0.179, 22.2, 0.0, 0.0)):
+        src = Source(int(tables.lookup(*bag, refine=False).source)).name
+        one = best_of(lambda bag=bag: tables.lookup(*bag), 2000)
+        one_t = best_of(lambda bag=bag: tables.lookup(*bag, refine=False), 2000)
+        print(
+            f"one point {bag} ({src}): {one * 1e6:7.1f} us, table only {one_t * 1e6:6.1f} us"
+            "   (target <= 50 us)"
+        )
     ds = tables.dataset[["N", "sigma", "T1", "residual_energy"]]
     one_x = best_of(lambda: ds.interp(Q=1.38, R=0.179, S=22.2, k=0.1, burst_psi=2.0), 50)
     print(f"one point, xarray.Dataset.interp:   {one_x * 1e6:8.1f} us   ratio {one_x / one:.0f}x")
+    rough = np.mean(tables.lookup(*(pts[a] for a in AXES), refine=False).source == Source.ROUGH)
     batch = best_of(lambda: tables.lookup(*(pts[a] for a in AXES)), 5)
-    print(f"100,000 points, Tables.lookup:      {batch:8.3f} s    (target < 0.2 s)")
+    print(
+        f"100,000 points, Tables.lookup:      {batch:8.3f} s    (target < 0.2 s; "
+        f"{100 * rough:.1f} % in rough cells, solved)"
+    )
+    batch_t = best_of(lambda: tables.lookup(*(pts[a] for a in AXES), refine=False), 5)
+    print(f"  table only (refine=False):        {batch_t:8.3f} s")
     coords = {a: xr.DataArray(pts[a], dims="p") for a in AXES}
     batch_x = best_of(lambda: ds.interp(**coords), 2)
-    print(f"100,000 points, Dataset.interp:     {batch_x:8.3f} s    ratio {batch_x / batch:.1f}x")
+    print(
+        f"100,000 points, Dataset.interp:     {batch_x:8.3f} s    ratio {batch_x / batch:.1f}x"
+        f" (table only {batch_x / batch_t:.1f}x)"
+    )
+    # useful bags only: 100,000 of the random points the table calls useful
+    many = {a: np.concatenate([pts[a]] * 25) for a in AXES}
+    for a in "QRS":  # jittered copies, inside the table
+        jitter = np.exp(rng.normal(0.0, 0.01, many[a].size))
+        many[a] = np.clip(many[a] * jitter, *tables.range(a))
+    use = np.flatnonzero(tables.lookup(*(many[a] for a in AXES), refine=False).useful)[:n]
+    upts = {a: many[a][use] for a in AXES}
+    rough_u = np.mean(tables.lookup(*(upts[a] for a in AXES), refine=False).source == Source.ROUGH)
+    batch_u = best_of(lambda: tables.lookup(*(upts[a] for a in AXES)), 3)
+    batch_ut = best_of(lambda: tables.lookup(*(upts[a] for a in AXES), refine=False), 5)
+    print(
+        f"{use.size:,} useful bags, Tables.lookup:  {batch_u:8.3f} s    "
+        f"({100 * rough_u:.1f} % rough, solved); table only {batch_ut:.3f} s"
+    )
     # the basic theory's plane (k = 0, weak patch): on the nodes of two axes
     plane = {**pts, "k": np.zeros(n), "burst_psi": np.zeros(n)}
     tables.lookup(*(plane[a] for a in AXES))

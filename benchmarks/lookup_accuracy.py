@@ -3,7 +3,9 @@
 Draws random off-grid points over the whole table (log-uniform in Q, R, S; uniform in
 k and burst), keeps those whose direct solve lies in the useful region
 (5 <= N <= 14, sigma <= 0.5, T1 <= 3), and prints the distribution of the lookup error:
-relative in N, absolute in sigma and T1.
+relative in N, absolute in sigma and T1; for the default lookup (which solves the
+points in cells whose checked error is above half the tolerance) and the table alone
+(``refine=False``).
 
 Run:  python benchmarks/lookup_accuracy.py [--table PATH] [--points 2000]
 """
@@ -14,10 +16,10 @@ import argparse
 
 import numpy as np
 
-from airbag_tables import open_tables, solve_many
+from airbag_tables import Source, open_tables, solve_many
 from airbag_tables.constants import AMBIENT_PRESSURE_LBF_FT2
 from airbag_tables.grid import AXES
-from airbag_tables.limits import MAX_LOADING_LB_FT2, USEFUL
+from airbag_tables.limits import LOOKUP_TOLERANCE, MAX_LOADING_LB_FT2, USEFUL
 
 
 def useful_sample(tables, n: int, seed: int) -> dict[str, np.ndarray]:
@@ -42,11 +44,11 @@ def useful_sample(tables, n: int, seed: int) -> dict[str, np.ndarray]:
     return {a: np.concatenate(v)[:n] for a, v in pts.items()}
 
 
-def measure(tables, n: int, seed: int = 11) -> dict[str, np.ndarray]:
+def measure(tables, n: int, seed: int = 11, refine: bool = True) -> dict[str, np.ndarray]:
     """Errors of the lookup at ``n`` useful points: N relative, sigma and T1 absolute."""
     pts = useful_sample(tables, n, seed)
     sol = solve_many(*(pts[a] for a in AXES))
-    look = tables.lookup(*(pts[a] for a in AXES))
+    look = tables.lookup(*(pts[a] for a in AXES), refine=refine)
     valid = look.valid
     return {
         "valid": valid,
@@ -58,18 +60,14 @@ def measure(tables, n: int, seed: int = 11) -> dict[str, np.ndarray]:
     }
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser()
-    parser.add_argument("--table", default=None)
-    parser.add_argument("--points", type=int, default=2000)
-    args = parser.parse_args()
-    tables = open_tables(args.table)
-    err = measure(tables, args.points)
+def report(err: dict[str, np.ndarray], n: int) -> None:
+    """Print the error distribution, over all S and at practical loadings."""
     n_valid = int(err["valid"].sum())
+    counts = {s.name: int(np.sum(err["source"] == s)) for s in Source}
     print(
-        f"{args.points} useful points; {n_valid} interpolated "
-        f"({int(np.sum(err['source'] == 0))} cubic, {int(np.sum(err['source'] == 1))} linear), "
-        f"{args.points - n_valid} flagged invalid"
+        f"{n} useful points; {n_valid} with values ("
+        + ", ".join(f"{k} {v}" for k, v in counts.items() if v)
+        + f"), {n - n_valid} flagged invalid"
     )
     # S >= 6.05 is a loading below the study's practical limit of 350 lb/ft^2
     s_practical = AMBIENT_PRESSURE_LBF_FT2 / MAX_LOADING_LB_FT2
@@ -79,11 +77,27 @@ def main() -> None:
     ):
         print(f"{label}: {int(mask.sum())} points")
         print(f"{'':8} {'median':>9} {'p90':>9} {'p99':>9} {'max':>9}   target p99")
-        for name, target in (("N %", "0.5 %"), ("sigma", "0.005"), ("T1", "0.01")):
-            e = err[name.split()[0]][mask]
-            scale = 100 if name == "N %" else 1
+        for name, key in (("N %", "N"), ("sigma", "sigma"), ("T1", "T1")):
+            e = err[key][mask]
+            scale = 100 if key == "N" else 1
             q = [np.median(e), np.percentile(e, 90), np.percentile(e, 99), e.max()]
-            print(f"{name:8} " + " ".join(f"{v * scale:9.4f}" for v in q) + f"   {target}")
+            print(
+                f"{name:8} "
+                + " ".join(f"{v * scale:9.4f}" for v in q)
+                + f"   {LOOKUP_TOLERANCE[key] * scale:g}"
+            )
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--table", default=None)
+    parser.add_argument("--points", type=int, default=2000)
+    args = parser.parse_args()
+    tables = open_tables(args.table)
+    for refine, title in ((True, "lookup (default)"), (False, "table only (refine=False)")):
+        print(f"== {title}")
+        report(measure(tables, args.points, refine=refine), args.points)
+        print()
 
 
 if __name__ == "__main__":

@@ -8,7 +8,7 @@ import json
 import numpy as np
 import pytest
 
-from airbag_tables import open_tables, solve
+from airbag_tables import Source, open_tables, solve
 from airbag_tables.cli import main
 
 
@@ -31,6 +31,13 @@ def test_lookup_and_invert_json(capsys) -> None:
     ref = open_tables().lookup(1.2, 0.2, 12.0, 0.25)
     assert out["N"] == pytest.approx(float(ref.N), rel=1e-12)
     assert out["source"] == "CUBIC"
+    # a bag in a rough cell: solved by default, interpolated with --no-refine
+    bag = ["--Q", "1.54", "--R", "0.372", "--S", "11.1", "--k", "0.33", "--burst-psi", "7.4"]
+    assert open_tables().lookup(1.54, 0.372, 11.1, 0.33, 7.4, refine=False).source == Source.ROUGH
+    assert main(["lookup", *bag, "--json"]) == 0
+    assert _json(capsys)["source"] == "SOLVED"
+    assert main(["lookup", *bag, "--no-refine", "--json"]) == 0
+    assert _json(capsys)["source"] == "ROUGH"
     assert main(["invert", "--S", "13.3", "--N", "6", "--sigma", "0.3", "--json"]) == 0
     inv = _json(capsys)
     best = solve(inv["best"]["Q"], inv["best"]["R"], 13.3)

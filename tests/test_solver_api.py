@@ -113,3 +113,19 @@ def test_solution_to_dict_is_plain() -> None:
     assert d["status"] == "LANDED"
     assert isinstance(d["bounces"], int)
     assert d["message"]
+
+
+def test_parallel_batch_equals_serial() -> None:
+    # the threaded batch integrates every point exactly as the serial one, rebounds and
+    # failures included (300 points: several thread tasks)
+    rng = np.random.default_rng(8)
+    Q = np.exp(rng.uniform(np.log(0.05), np.log(4.0), 300))
+    R = np.exp(rng.uniform(np.log(0.03), np.log(0.6), 300))
+    S = np.exp(rng.uniform(np.log(1.5), np.log(40.0), 300))
+    k = rng.uniform(0.0, 0.5, 300)
+    b = rng.uniform(0.0, 10.0, 300)
+    serial = solve_many(Q, R, S, k, b)
+    threaded = solve_many(Q, R, S, k, b, parallel=True)
+    assert len(set(serial.status.tolist())) > 1
+    for name in ("N", "sigma", "T1", "P1", "residual_energy", "status", "bounces", "n_steps"):
+        np.testing.assert_array_equal(getattr(threaded, name), getattr(serial, name))

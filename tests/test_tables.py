@@ -12,7 +12,9 @@ import pytest
 from airbag_tables import Source, TableError, open_tables, solve, solve_many
 from airbag_tables.build import DEFAULT_TABLE_PATH
 from airbag_tables.grid import AXES, DEFAULT_GRID
-from airbag_tables.schema import SCHEMA_VERSION
+from airbag_tables.limits import LOOKUP_TOLERANCE
+from airbag_tables.schema import GRADE_SCALE, GRADE_UNCHECKED, SCHEMA_VERSION
+from airbag_tables.tables import ROUGH_GRADE
 
 
 @pytest.fixture(scope="module")
@@ -61,7 +63,7 @@ def test_lookup_reproduces_the_landed_table_nodes(tables) -> None:
         b = ds.eta.values[e] * min(bt[i, j, m], b_max)
         q = qb[tuple(line)]
         Q = np.minimum(q * (q_max / q) ** ds.xi.values, q_max)
-        res = tables.lookup(Q, R, S, k, b)
+        res = tables.lookup(Q, R, S, k, b, refine=False)
         sel = (slice(None), *line)
         ok = res.valid
         n_valid += int(ok.sum())
@@ -72,30 +74,94 @@ def test_lookup_reproduces_the_landed_table_nodes(tables) -> None:
     assert n_valid > 0.5 * len(lines) * ds.sizes["xi"]
 
 
-def test_lookup_accuracy_against_direct_solves(tables) -> None:
-    # Off-grid points whose direct solve is a useful bag (5 <= N <= 14, sigma <= 0.5,
-    # T1 <= 3). Measured on 2000 points (README): 99 % interpolated; medians 0.02 % in
-    # N, 0.0001 in sigma, 0.0005 in T1; p99 3.3 %, 0.053, 0.033 over all S, and 0.89 %,
-    # 0.0065, 0.030 at practical loadings (S >= 6.05). These bounds are that measurement
-    # with a margin for the smaller sample, so a worse table or interpolator fails here
-    # (the p99 targets are not all met: README).
+def _measure(tables, n, seed, refine):
     import sys
 
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
     from lookup_accuracy import measure
 
-    err = measure(tables, 300, seed=5)
+    return measure(tables, n, seed=seed, refine=refine)
+
+
+def test_lookup_accuracy_against_direct_solves(tables) -> None:
+    # Off-grid points whose direct solve is a useful bag (5 <= N <= 14, sigma <= 0.5,
+    # T1 <= 3), over all S, k and burst: the 99th percentiles (README: measured
+    # on 2,000 points).
+    err = _measure(tables, 400, seed=5, refine=True)
     assert err["valid"].mean() > 0.97
+    tol = LOOKUP_TOLERANCE
+    assert np.percentile(err["N"], 99) <= tol["N"]
+    assert np.percentile(err["sigma"], 99) <= tol["sigma"]
+    assert np.percentile(err["T1"], 99) <= tol["T1"]
+    # the solved points are direct solves
+    assert np.any(err["source"] == Source.SOLVED)
+
+
+def test_table_only_lookup_accuracy(tables) -> None:
+    # The same measurement without the refinement. Measured (README): medians 0.02 % in
+    # N, 0.0001 in sigma, 0.0005 in T1; p99 3.3 %, 0.053, 0.033 over all S. These bounds
+    # are that measurement with a margin for the smaller sample, so a worse table or
+    # interpolator fails here; and the cells it marks rough hold most of the tail.
+    err = _measure(tables, 300, seed=5, refine=False)
     assert np.median(err["N"]) < 0.001
     assert np.median(err["sigma"]) < 0.0005
     assert np.median(err["T1"]) < 0.002
     assert np.percentile(err["N"], 99) < 0.06
     assert np.percentile(err["sigma"], 99) < 0.07
     assert np.percentile(err["T1"], 99) < 0.06
-    practical = err["S"] >= 6.05  # loadings up to the study's 350 lb/ft^2
-    assert np.percentile(err["N"][practical], 99) < 0.015
-    assert np.percentile(err["sigma"][practical], 99) < 0.015
-    assert np.percentile(err["T1"][practical], 99) < 0.05
+    tol = LOOKUP_TOLERANCE
+    src = err["source"][err["valid"]]
+    bad = (err["N"] > tol["N"]) | (err["sigma"] > tol["sigma"]) | (err["T1"] > tol["T1"])
+    assert np.mean(src[bad] == Source.ROUGH) > 0.9
+    assert np.mean(src == Source.ROUGH) < 0.6
+
+
+def test_cell_grades_are_the_midpoint_errors(tables) -> None:
+    # The stored grade of a cell against an independent solve at its midpoint.
+    cells, points = tables.cell_midpoints()
+    grade = tables.dataset["lookup_grade"].values
+    assert grade.shape == tables.cell_shape
+    rng = np.random.default_rng(3)
+    pick = rng.choice(len(cells), 400, replace=False)
+    g = grade[tuple(cells[pick].T)]
+    mid = {a: points[a][pick] for a in AXES}
+    sel = np.isfinite(mid["Q"]) & (g < 250) & (mid["Q"] >= tables.range("Q")[0])
+    assert sel.sum() > 200
+    look = tables.lookup(*(mid[a][sel] for a in AXES), refine=False)
+    tol = LOOKUP_TOLERANCE
+    ratio = []
+    for i, p in enumerate(np.flatnonzero(sel)):
+        sol = solve(
+            mid["Q"][p], mid["R"][p], mid["S"][p], k=mid["k"][p], burst_psi=mid["burst_psi"][p]
+        )
+        ratio.append(
+            max(
+                abs(look.N[i] / sol.N - 1) / tol["N"],
+                abs(look.sigma[i] - sol.sigma) / tol["sigma"],
+                abs(look.T1[i] - sol.T1) / tol["T1"],
+            )
+        )
+    expected = np.ceil(GRADE_SCALE * np.array(ratio))
+    np.testing.assert_allclose(g[sel], expected, atol=1)
+    # cells far from the useful region are not checked, and none is beyond the codes
+    assert np.any(grade == GRADE_UNCHECKED)
+    assert np.all((grade <= 250) | (grade >= GRADE_UNCHECKED))
+
+
+def test_rough_points_are_solved(tables) -> None:
+    # one rough cell's midpoint: the default lookup returns the direct solve there
+    cells, points = tables.cell_midpoints()
+    grade = tables.dataset["lookup_grade"].values[tuple(cells.T)]
+    ok = np.isfinite(points["Q"]) & (grade > ROUGH_GRADE) & (grade < 250)
+    p = np.flatnonzero(ok)[0]
+    bag = [float(points[a][p]) for a in AXES]
+    table_only = tables.lookup(*bag, refine=False)
+    assert table_only.source == Source.ROUGH
+    res = tables.lookup(*bag)
+    sol = solve(*bag[:3], k=bag[3], burst_psi=bag[4])
+    assert res.source == Source.SOLVED
+    assert float(res.N) == pytest.approx(sol.N, rel=1e-12)
+    assert float(res.sigma) == pytest.approx(sol.sigma, rel=1e-12)
 
 
 def test_bounce_region_is_flagged_not_smeared(tables) -> None:
