@@ -124,11 +124,17 @@ _CODE_FILES = ("constants.py", "model.py", "solver.py", "grid.py", "build.py", "
 
 
 def code_digest() -> str:
-    """SHA-256 of the modules that determine a table's numbers and layout."""
+    """SHA-256 of the code that determines a table's numbers and layout.
+
+    The modules that solve and store it, and the lookup code that grades its cells.
+    """
+    from .tables import lookup_code
+
     h = hashlib.sha256()
     here = Path(__file__).resolve().parent
     for name in _CODE_FILES:
         h.update((here / name).read_bytes())
+    h.update(lookup_code())
     return h.hexdigest()
 
 

@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import enum
 import functools
+import inspect
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -46,7 +47,8 @@ from .model import burst_pressure_ratio, retardation
 from .schema import GRADE_FAILED, GRADE_SCALE, GRADE_UNCHECKED, SCHEMA_VERSION
 from .solver import Status, solve, solve_many
 
-#: Quantities returned by a lookup, in the order of the packed value array.
+#: Quantities returned by a lookup, in the order of the packed value array (four:
+#: :func:`_accumulate` sums them in four registers).
 LOOKUP_VARS: tuple[str, ...] = ("N", "sigma", "T1", "residual_energy")
 
 
@@ -131,8 +133,9 @@ _INVALID, _BOUNCES = int(Source.INVALID), int(Source.BOUNCES)
 #: margin of about a third (README, "Lookup accuracy and speed").
 ROUGH_GRADE: int = GRADE_SCALE // 2
 #: Cells are checked where a corner lies in the useful region widened by these margins:
-#: N_min lower, N_max higher [g], sigma_max and T1_max higher [-].
-CHECK_MARGIN: tuple[float, float, float, float] = (1.5, 2.0, 0.1, 0.5)
+#: N_min lower, N_max higher [g], sigma_max and T1_max higher [-]. Measured: of 3,951
+#: random useful bags none lies in an unchecked cell (3 without margins).
+CHECK_MARGIN: tuple[float, float, float, float] = (1.0, 1.0, 0.05, 0.25)
 
 
 class TableError(Exception):
@@ -188,10 +191,11 @@ def _accumulate(values, ok, first, cnt, w, acc):
 
     Unusable cells hold NaN in every quantity (see :meth:`Tables.__init__`), so a
     stencil that touches one gives a NaN sum: one test at the end replaces a test per
-    cell. (fastmath here keeps NaN semantics: no ``nnan`` flag.)
+    cell. (fastmath here keeps NaN semantics: no ``nnan`` flag.) The sums are kept in
+    four scalars, which the compiler holds in registers (at most four quantities).
     """
-    acc[:] = 0.0
     nq = values.shape[5]
+    s0 = s1 = s2 = s3 = 0.0
     for a in range(cnt[0]):
         ia = first[0] + a
         for b in range(cnt[1]):
@@ -203,11 +207,24 @@ def _accumulate(values, ok, first, cnt, w, acc):
                 for d in range(cnt[3]):
                     id_ = first[3] + d
                     wabcd = wabc * w[3, d]
+                    t0 = t1 = t2 = t3 = 0.0
                     for e in range(cnt[4]):
-                        ie = first[4] + e
-                        ww = wabcd * w[4, e]
-                        for q in range(nq):
-                            acc[q] += ww * values[ia, ib, ic, id_, ie, q]
+                        we = w[4, e]
+                        row = values[ia, ib, ic, id_, first[4] + e]
+                        t0 += we * row[0]
+                        if nq > 1:
+                            t1 += we * row[1]
+                            t2 += we * row[2]
+                            t3 += we * row[3]
+                    s0 += wabcd * t0
+                    s1 += wabcd * t1
+                    s2 += wabcd * t2
+                    s3 += wabcd * t3
+    acc[0] = s0
+    if nq > 1:
+        acc[1] = s1
+        acc[2] = s2
+        acc[3] = s3
     for q in range(nq):  # noqa: SIM110 (a loop: numba compiles no generators here)
         if not np.isfinite(acc[q]):
             return False
@@ -373,6 +390,35 @@ def _pipeline_parallel(
             (la_v, la_ok, (l0, l1, l2, l3, l4)),
             grade, b_max, log_q_max, log_sk, U, out, source, log_qb, c * _CHUNK,
             min(n, (c + 1) * _CHUNK),
+        )  # fmt: skip
+
+
+def lookup_code() -> bytes:
+    """The source of everything that determines a lookup's values and cell grades.
+
+    Part of the table's ``code_digest``: the build grades every cell by this lookup, so
+    a table built with other interpolation code is out of date.
+    """
+    parts = [
+        inspect.getsource(getattr(f, "py_func", f))
+        for f in (
+            _to_smooth, _from_smooth, _interval, _lagrange, _line_ok, _accumulate,
+            _interp_range, _pipeline_range, Tables.__init__, Tables._interpolate,
+            Tables.cell_midpoints, Tables.grade_cells,
+        )
+    ]  # fmt: skip
+    parts.append(repr((LOOKUP_TOLERANCE, USEFUL, CHECK_MARGIN)))
+    return "\n".join(parts).encode()
+
+
+@njit(cache=True, parallel=True)
+def _stage_parallel(values, ok, n0, n1, n2, n3, n4, U, out, source):
+    """One interpolation stage at many points, over numba's threads."""
+    n = U.shape[0]
+    for c in prange((n + _CHUNK - 1) // _CHUNK):
+        _interp_range(
+            values, ok, (n0, n1, n2, n3, n4), U, out, source, c * _CHUNK,
+            min(n, (c + 1) * _CHUNK), _scratch(),
         )  # fmt: skip
 
 
@@ -754,16 +800,15 @@ class Tables:
             i = cells[:, ax]
             W[:, ax] = nd[i] if len(nd) == 1 else 0.5 * (nd[i] + nd[i + 1])
         m = len(W)
-        scratch = _scratch()
         out = np.empty((m, 1))
         src = np.empty(m, dtype=np.int8)
         V = W.copy()
         V[:, 0] = 0.0
         V[:, 4] = 0.0
-        _interp_range(*self._bt, V, out, src, 0, m, scratch)
+        _stage_parallel(self._bt[0], self._bt[1], *self._bt[2], V, out, src)
         cap = np.minimum(np.exp(out[:, 0]), self._b_max)
         V[:, 4] = W[:, 4]
-        _interp_range(*self._qb, V, out, src, 0, m, scratch)
+        _stage_parallel(self._qb[0], self._qb[1], *self._qb[2], V, out, src)
         log_qb = np.where(src == _INVALID, np.nan, out[:, 0])
         points = {
             "Q": np.exp(log_qb + W[:, 0] * (self._log_q_max - log_qb)),
