@@ -311,13 +311,14 @@ def _scratch():
 
 @njit(cache=True)
 def _pipeline_range(
-    bt, qb, land, grade, b_max, log_q_max, log_sk, U, out, source, log_qb, p0, p1
+    bt, qb, land, grade, skip_rough, b_max, log_q_max, log_sk, U, out, source, log_qb, p0, p1
 ):  # fmt: skip
     """The three lookup stages for points ``p0:p1`` of ``U`` (log Q, log R, log S, k, burst).
 
     ``bt``, ``qb``, ``land`` are (values, ok, nodes) of the burst threshold, the bounce
     line and the landed-side table; ``grade`` the landed-side cells' ``lookup_grade``.
-    Codes as :class:`Source`. ``log_qb`` receives log Q of the bounce line at each
+    ``skip_rough``: leave points in rough cells NaN (they will be solved). Codes as
+    :class:`Source`. ``log_qb`` receives log Q of the bounce line at each
     point's (R, S, k, burst) (NaN if none). ``log_sk`` says whether the S and k columns
     of ``U`` are logarithms.
     """
@@ -348,8 +349,20 @@ def _pipeline_range(
                 log_qb[p] = o1[0, 0]
             xi = (U[p, 0] - o1[0, 0]) / (log_q_max - o1[0, 0])
             beyond = s1[0] == _INVALID or not (xi >= 0.0)  # NaN: no landing on the line
+        rough = False
         if not beyond:
             V[0, 0] = min(max(xi, 0.0), 1.0)
+            # the point's cell of the landed-side table, and its checked grade
+            for ax in range(5):
+                nd = land[2][ax]
+                lo[ax] = 0 if nd.shape[0] == 1 else _interval(V[0, ax], nd)
+            g = grade[lo[0], lo[1], lo[2], lo[3], lo[4]]
+            rough = g > ROUGH_GRADE and g != GRADE_UNCHECKED
+            if rough and skip_rough:  # to be solved directly: no need to interpolate
+                for q in range(nq):
+                    out[p, q] = np.nan
+                source[p] = _ROUGH
+                continue
             _interp_range(land[0], land[1], land[2], V, o4, s1, 0, 1, scratch)
             beyond = s1[0] == _INVALID
             code = max(code, s1[0])
@@ -362,11 +375,7 @@ def _pipeline_range(
             k = math.exp(U[p, 3]) if log_sk[1] else U[p, 3]
             N_burst = retardation(burst_pressure_ratio(U[p, 4]), S, k)
             _from_smooth(o4[0], N_burst, out, p)
-            # the cell of the landed-side table (``lo``, left by the last stage)
-            g = grade[lo[0], lo[1], lo[2], lo[3], lo[4]]
-            if g > ROUGH_GRADE and g != GRADE_UNCHECKED:
-                code = _ROUGH
-            source[p] = code
+            source[p] = _ROUGH if rough else code
 
 
 #: Points per thread chunk of a parallel lookup; below two chunks one thread is used.
@@ -377,7 +386,7 @@ _CHUNK = 4096
 def _pipeline_parallel(
     bt_v, bt_ok, b0, b1, b2, b3, b4,
     qb_v, qb_ok, q0, q1, q2, q3, q4,
-    la_v, la_ok, l0, l1, l2, l3, l4, grade,
+    la_v, la_ok, l0, l1, l2, l3, l4, grade, skip_rough,
     b_max, log_q_max, log_sk, U, out, source, log_qb,
 ):  # fmt: skip
     # arrays one by one: numba's parallel loops take no nested tuples of arrays
@@ -388,7 +397,7 @@ def _pipeline_parallel(
             (bt_v, bt_ok, (b0, b1, b2, b3, b4)),
             (qb_v, qb_ok, (q0, q1, q2, q3, q4)),
             (la_v, la_ok, (l0, l1, l2, l3, l4)),
-            grade, b_max, log_q_max, log_sk, U, out, source, log_qb, c * _CHUNK,
+            grade, skip_rough, b_max, log_q_max, log_sk, U, out, source, log_qb, c * _CHUNK,
             min(n, (c + 1) * _CHUNK),
         )  # fmt: skip
 
@@ -691,7 +700,7 @@ class Tables:
             for j, name in enumerate(AXES):
                 lo, hi = self.range(name)
                 U[:, j] = _transform(self.grid, name, np.clip(flat[name][idx], lo, hi))
-            o, s = self._interpolate(U, parallel=True)
+            o, s = self._interpolate(U, parallel=True, skip_rough=refine)
             out[idx] = o
             source[idx] = s
         if refine:
@@ -721,9 +730,17 @@ class Tables:
         )
 
     def _interpolate(
-        self, U: np.ndarray, parallel: bool, log_qb: np.ndarray | None = None
+        self,
+        U: np.ndarray,
+        parallel: bool,
+        log_qb: np.ndarray | None = None,
+        skip_rough: bool = False,
     ) -> tuple[np.ndarray, np.ndarray]:
-        """All stages at transformed points ``U`` (n, 5): log Q, log R, log S, k, burst."""
+        """All stages at transformed points ``U`` (n, 5): log Q, log R, log S, k, burst.
+
+        ``skip_rough`` leaves the points in rough cells NaN (``Source.ROUGH``), for a
+        caller that solves them.
+        """
         n = U.shape[0]
         out = np.empty((n, len(LOOKUP_VARS)))
         source = np.empty(n, dtype=np.int8)
@@ -731,9 +748,9 @@ class Tables:
         rest = (self._b_max, self._log_q_max, self._log_sk, U, out, source, log_qb)
         if parallel and n >= 2 * _CHUNK:
             flat = [x for v, ok, nodes in (self._bt, self._qb, self._land) for x in (v, ok, *nodes)]
-            _pipeline_parallel(*flat, self._grade, *rest)
+            _pipeline_parallel(*flat, self._grade, skip_rough, *rest)
         else:
-            _pipeline_range(self._bt, self._qb, self._land, self._grade, *rest, 0, n)
+            _pipeline_range(self._bt, self._qb, self._land, self._grade, skip_rough, *rest, 0, n)
         return out, source
 
     def _lookup_scalar(self, *values: float, refine: bool) -> Lookup | None:
@@ -748,7 +765,7 @@ class Tables:
             if not (lo <= x <= hi):
                 return None
             U[0, j] = math.log(x) if a.scale == "log" else x
-        o, src = self._interpolate(U, parallel=False)
+        o, src = self._interpolate(U, parallel=False, skip_rough=refine)
         if refine and src[0] == Source.ROUGH:
             return None  # solved by the array path
         return Lookup(
