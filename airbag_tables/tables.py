@@ -692,17 +692,19 @@ class Tables:
         flat = {n: a.ravel() for n, a in arrays.items()}
         inside_f = inside.ravel()
         n = inside_f.size
-        out = np.full((n, len(LOOKUP_VARS)), np.nan)
-        source = np.full(n, Source.INVALID, dtype=np.int8)
-        idx = np.flatnonzero(inside_f)
-        if idx.size:
-            U = np.empty((idx.size, 5))
-            for j, name in enumerate(AXES):
-                lo, hi = self.range(name)
-                U[:, j] = _transform(self.grid, name, np.clip(flat[name][idx], lo, hi))
-            o, s = self._interpolate(U, parallel=True, skip_rough=refine)
-            out[idx] = o
-            source[idx] = s
+        every = bool(inside_f.all())
+        idx = slice(None) if every else np.flatnonzero(inside_f)
+        U = np.empty((n if every else idx.size, 5))
+        for j, name in enumerate(AXES):
+            lo, hi = self.range(name)
+            U[:, j] = _transform(self.grid, name, np.clip(flat[name][idx], lo, hi))
+        if every:  # the usual case: no copies
+            out, source = self._interpolate(U, parallel=True, skip_rough=refine)
+        else:
+            out = np.full((n, len(LOOKUP_VARS)), np.nan)
+            source = np.full(n, Source.INVALID, dtype=np.int8)
+            if U.shape[0]:
+                out[idx], source[idx] = self._interpolate(U, parallel=True, skip_rough=refine)
         if refine:
             need = np.flatnonzero(source == Source.ROUGH)
             if need.size:
