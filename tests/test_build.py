@@ -51,7 +51,9 @@ values = [0.0, 0.5, 1.0]
 
 def _data(path: Path) -> dict[str, np.ndarray]:
     with xr.open_dataset(path, engine="h5netcdf") as ds:
-        return {v: ds[v].values.copy() for v in FLOAT_VARS + INT_VARS}
+        # every stored variable: grid cubes, bounce line, landed side, cell grades
+        assert "lookup_grade" in ds
+        return {v: ds[v].values.copy() for v in ds.data_vars}
 
 
 def _sha(path: Path) -> str:
