@@ -186,16 +186,20 @@ def _line_ok(ok, lo, axis, start, m):
 
 
 @njit(cache=True, fastmath={"contract", "reassoc", "arcp"})
-def _accumulate(values, ok, first, cnt, w, acc):
+def _accumulate(values, ok, first, cnt, w, acc, w32):
     """Weighted sum over the stencil; False when a stencil cell is not usable.
 
     Unusable cells hold NaN in every quantity (see :meth:`Tables.__init__`), so a
     stencil that touches one gives a NaN sum: one test at the end replaces a test per
     cell. (fastmath here keeps NaN semantics: no ``nnan`` flag.) The sums are kept in
     four scalars, which the compiler holds in registers (at most four quantities).
+    The sums along the last axis are float32, as the values are: measured, they move
+    useful bags' N, sigma and T1 by at most 5e-7 and save a tenth of the time.
     """
     nq = values.shape[5]
     s0 = s1 = s2 = s3 = 0.0
+    for e in range(cnt[4]):
+        w32[e] = w[4, e]
     for a in range(cnt[0]):
         ia = first[0] + a
         for b in range(cnt[1]):
@@ -207,9 +211,9 @@ def _accumulate(values, ok, first, cnt, w, acc):
                 for d in range(cnt[3]):
                     id_ = first[3] + d
                     wabcd = wabc * w[3, d]
-                    t0 = t1 = t2 = t3 = 0.0
+                    t0 = t1 = t2 = t3 = np.float32(0.0)
                     for e in range(cnt[4]):
-                        we = w[4, e]
+                        we = w32[e]
                         row = values[ia, ib, ic, id_, first[4] + e]
                         t0 += we * row[0]
                         if nq > 1:
@@ -242,7 +246,7 @@ def _interp_range(values, ok, nodes, U, out, source, p0, p1, scratch):
     interval; if that product still touches one, plain multilinear; else flagged.
     """
     nq = values.shape[5]
-    w, first, cnt, lo, acc = scratch
+    w, first, cnt, lo, acc, w32 = scratch
     for p in range(p0, p1):
         for ax in range(5):
             nd = nodes[ax]
@@ -285,7 +289,7 @@ def _interp_range(values, ok, nodes, U, out, source, p0, p1, scratch):
                     all_cubic = False
                 first[ax], cnt[ax] = start, m
                 _lagrange(U[p, ax], nd, start, m, w[ax])
-            if _accumulate(values, ok, first, cnt, w, acc):
+            if _accumulate(values, ok, first, cnt, w, acc, w32):
                 for q in range(nq):
                     out[p, q] = acc[q]
                 source[p] = _CUBIC if all_cubic else _LINEAR
@@ -306,6 +310,7 @@ def _scratch():
         np.zeros(5, dtype=np.int64),
         np.zeros(5, dtype=np.int64),
         np.zeros(len(LOOKUP_VARS)),
+        np.zeros(4, dtype=np.float32),
     )
 
 
