@@ -7,7 +7,10 @@ relative in N, absolute in sigma and T1; for the default lookup (which solves th
 points in cells whose checked error is above half the tolerance) and the table alone
 (``refine=False``).
 
-Run:  python benchmarks/lookup_accuracy.py [--table PATH] [--points 2000]
+Run:  python benchmarks/lookup_accuracy.py [--table PATH] [--points 2000] [--chart PNG]
+
+``--chart`` also draws the distributions (the share of points above each error, default
+and table only, with the targets) to a PNG or SVG file.
 """
 
 from __future__ import annotations
@@ -88,16 +91,50 @@ def report(err: dict[str, np.ndarray], n: int) -> None:
             )
 
 
+def chart(errors: dict[str, dict[str, np.ndarray]], path: str) -> None:
+    """Exceedance curves of the three errors, one panel each, with the targets."""
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 3, figsize=(12, 3.8), layout="constrained")
+    units = {"N": ("relative error in N [%]", 100), "sigma": ("error in sigma [-]", 1),
+             "T1": ("error in T1 [-]", 1)}  # fmt: skip
+    for ax, (key, (label, scale)) in zip(axes, units.items(), strict=True):
+        for title, err in errors.items():
+            e = np.sort(err[key]) * scale
+            share = 1.0 - np.arange(e.size) / e.size
+            ax.loglog(np.maximum(e, 1e-9 * scale), share, label=title)
+        ax.axvline(LOOKUP_TOLERANCE[key] * scale, color="k", ls="--", lw=1, label="target")
+        ax.axhline(0.01, color="0.5", ls=":", lw=1, label="1 % of points")
+        ax.set_xlabel(label)
+        ax.set_ylim(3e-4, 1.2)
+        ax.grid(True, which="both", lw=0.3)
+    axes[0].set_ylabel("share of useful points with a larger error")
+    axes[0].legend(loc="lower left", fontsize=8)
+    n = next(iter(errors.values()))["N"].size
+    fig.suptitle(f"Lookup error at {n} random useful bags (all S, k, burst) against direct solves")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    print(f"chart written to {path}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--table", default=None)
     parser.add_argument("--points", type=int, default=2000)
+    parser.add_argument("--chart", default=None, help="also draw the distributions (PNG/SVG)")
     args = parser.parse_args()
     tables = open_tables(args.table)
+    errors = {}
     for refine, title in ((True, "lookup (default)"), (False, "table only (refine=False)")):
         print(f"== {title}")
-        report(measure(tables, args.points, refine=refine), args.points)
+        errors[title] = measure(tables, args.points, refine=refine)
+        report(errors[title], args.points)
         print()
+    if args.chart:
+        chart(errors, args.chart)
 
 
 if __name__ == "__main__":
