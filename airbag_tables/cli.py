@@ -190,6 +190,7 @@ def _run_info(args: argparse.Namespace) -> int:
                     "cells": tables.grid.size,
                     "axes": axes,
                     "solver": json.loads(ds.attrs["solver"]),
+                    "lookup_check": tables.lookup_check,
                     **{k: _plain(v) for k, v in attrs.items()},
                 },
                 indent=2,
@@ -207,6 +208,13 @@ def _run_info(args: argparse.Namespace) -> int:
     for k, v in attrs.items():
         print(f"  {k}: {v}")
     print(f"  solver: {ds.attrs['solver']}")
+    c = tables.lookup_check
+    tol = c["tolerance"]
+    print(
+        f"  lookup check: {c['checked']} of {c['cells']} lookup cells checked at their "
+        f"midpoints, {c['rough']} rough (solved directly by a lookup); tolerance "
+        f"N {100 * tol['N']:g} %, sigma {tol['sigma']:g}, T1 {tol['T1']:g}"
+    )
     return 0
 
 

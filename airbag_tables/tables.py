@@ -589,6 +589,26 @@ class Tables:
         self._log_q_max = math.log(self.grid.axis("Q").values[-1])
 
     @property
+    def lookup_check(self) -> dict[str, Any]:
+        """What the build's cell check found.
+
+        Returns
+        -------
+        dict
+            ``checked``: landed-side cells checked at their midpoints; ``rough``: those
+            a lookup solves directly (graded above half the tolerance); ``cells``: all
+            landed-side cells; ``tolerance``: the lookup tolerance (N relative, sigma and
+            T1 absolute) [-].
+        """
+        checked = self._grade != GRADE_UNCHECKED
+        return {
+            "cells": int(self._grade.size),
+            "checked": int(np.count_nonzero(checked)),
+            "rough": int(np.count_nonzero(checked & (self._grade > ROUGH_GRADE))),
+            "tolerance": dict(LOOKUP_TOLERANCE),
+        }
+
+    @property
     def cell_shape(self) -> tuple[int, ...]:
         """Cells of the landed-side table along (xi, R, S, k, eta); an axis of one node is
         one cell."""

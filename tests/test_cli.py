@@ -68,6 +68,12 @@ def test_info_and_history(capsys, tmp_path) -> None:
     assert main(["info", "--json"]) == 0
     info = _json(capsys)
     assert info["axes"]["S"]["points"] == 25
+    # the check counts, against the stored grades
+    grade = open_tables().dataset["lookup_grade"].values
+    check = info["lookup_check"]
+    assert check["cells"] == grade.size
+    assert check["checked"] == int(np.count_nonzero(grade != 254))
+    assert check["rough"] == int(np.count_nonzero((grade > 5) & (grade != 254)))
     path = tmp_path / "h.csv"
     assert main(["history", "--Q", "1.38", "--R", "0.179", "--S", "22.2", "--out", str(path)]) == 0
     with path.open() as fh:
