@@ -8,6 +8,7 @@ points in cells whose checked error is above half the tolerance) and the table a
 (``refine=False``).
 
 Run:  python benchmarks/lookup_accuracy.py [--table PATH] [--points 2000] [--chart PNG]
+                                            [--k K] [--burst-psi B]
 
 ``--chart`` also draws the distributions (the share of points above each error, default
 and table only, with the targets) to a PNG or SVG file.
@@ -25,8 +26,12 @@ from airbag_tables.grid import AXES
 from airbag_tables.limits import LOOKUP_TOLERANCE, MAX_LOADING_LB_FT2, USEFUL
 
 
-def useful_sample(tables, n: int, seed: int) -> dict[str, np.ndarray]:
-    """``n`` random points whose direct solve lies in the useful region."""
+def useful_sample(tables, n: int, seed: int, fixed=None) -> dict[str, np.ndarray]:
+    """``n`` random points whose direct solve lies in the useful region.
+
+    ``fixed`` maps axis names to values held fixed (``{"k": 0.0, "burst_psi": 0.0}``).
+    """
+    fixed = fixed or {}
     rng = np.random.default_rng(seed)
     pts: dict[str, list[np.ndarray]] = {a: [] for a in AXES}
     have = 0
@@ -35,7 +40,9 @@ def useful_sample(tables, n: int, seed: int) -> dict[str, np.ndarray]:
         draw = {}
         for a in tables.grid.axes:
             lo, hi = a.values[0], a.values[-1]
-            if a.scale == "log":
+            if a.name in fixed:
+                draw[a.name] = np.full(m, float(fixed[a.name]))
+            elif a.scale == "log":
                 draw[a.name] = np.exp(rng.uniform(np.log(lo), np.log(hi), m))
             else:
                 draw[a.name] = rng.uniform(lo, hi, m)
@@ -47,9 +54,11 @@ def useful_sample(tables, n: int, seed: int) -> dict[str, np.ndarray]:
     return {a: np.concatenate(v)[:n] for a, v in pts.items()}
 
 
-def measure(tables, n: int, seed: int = 11, refine: bool = True) -> dict[str, np.ndarray]:
+def measure(
+    tables, n: int, seed: int = 11, refine: bool = True, fixed=None
+) -> dict[str, np.ndarray]:
     """Errors of the lookup at ``n`` useful points: N relative, sigma and T1 absolute."""
-    pts = useful_sample(tables, n, seed)
+    pts = useful_sample(tables, n, seed, fixed)
     sol = solve_many(*(pts[a] for a in AXES))
     look = tables.lookup(*(pts[a] for a in AXES), refine=refine)
     valid = look.valid
@@ -125,12 +134,15 @@ def main() -> None:
     parser.add_argument("--table", default=None)
     parser.add_argument("--points", type=int, default=2000)
     parser.add_argument("--chart", default=None, help="also draw the distributions (PNG/SVG)")
+    parser.add_argument("--k", type=float, default=None, help="hold k fixed (e.g. 0)")
+    parser.add_argument("--burst-psi", type=float, default=None, help="hold the burst fixed")
     args = parser.parse_args()
     tables = open_tables(args.table)
+    fixed = {a: v for a, v in (("k", args.k), ("burst_psi", args.burst_psi)) if v is not None}
     errors = {}
     for refine, title in ((True, "lookup (default)"), (False, "table only (refine=False)")):
-        print(f"== {title}")
-        errors[title] = measure(tables, args.points, refine=refine)
+        print(f"== {title}" + "".join(f", {a} = {v:g}" for a, v in fixed.items()))
+        errors[title] = measure(tables, args.points, refine=refine, fixed=fixed)
         report(errors[title], args.points)
         print()
     if args.chart:
