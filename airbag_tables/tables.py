@@ -138,6 +138,22 @@ ROUGH_GRADE: int = GRADE_SCALE // 2
 CHECK_MARGIN: tuple[float, float, float, float] = (1.0, 1.0, 0.05, 0.25)
 
 
+def is_rough(grade: np.ndarray) -> np.ndarray:
+    """True for the cells whose points a lookup solves directly (``Source.ROUGH``).
+
+    Parameters
+    ----------
+    grade : ndarray of uint8
+        ``lookup_grade`` values.
+
+    Returns
+    -------
+    ndarray of bool
+    """
+    grade = np.asarray(grade)
+    return (grade > ROUGH_GRADE) & (grade != GRADE_UNCHECKED)
+
+
 class TableError(Exception):
     """A table file that is missing, damaged, foreign or of another schema version."""
 
@@ -600,11 +616,10 @@ class Tables:
             landed-side cells; ``tolerance``: the lookup tolerance (N relative, sigma and
             T1 absolute) [-].
         """
-        checked = self._grade != GRADE_UNCHECKED
         return {
             "cells": int(self._grade.size),
-            "checked": int(np.count_nonzero(checked)),
-            "rough": int(np.count_nonzero(checked & (self._grade > ROUGH_GRADE))),
+            "checked": int(np.count_nonzero(self._grade != GRADE_UNCHECKED)),
+            "rough": int(np.count_nonzero(is_rough(self._grade))),
             "tolerance": dict(LOOKUP_TOLERANCE),
         }
 
@@ -730,27 +745,20 @@ class Tables:
             source = np.full(n, Source.INVALID, dtype=np.int8)
             if U.shape[0]:
                 out[idx], source[idx] = self._interpolate(U, parallel=True, skip_rough=refine)
-        if refine:
-            need = np.flatnonzero(source == Source.ROUGH)
-            if need.size:
-                sol = solve_many(*(flat[name][need] for name in AXES), parallel=need.size >= 256)
-                # a point the table put on the landed side may rebound when solved: then
-                # it is beyond the bounce line, as the table would say elsewhere
-                one_stroke = sol.status == Status.LANDED
-                keep = one_stroke | (direct & sol.success)
-                for j, name in enumerate(LOOKUP_VARS):
-                    out[need, j] = np.where(keep, getattr(sol, name), np.nan)
-                source[need] = np.where(
-                    keep, Source.SOLVED, np.where(sol.bounces > 0, Source.BOUNCES, Source.INVALID)
-                )
-        if direct:
-            need = np.flatnonzero(source >= Source.INVALID)
-            if need.size:
-                sol = solve_many(*(flat[name][need] for name in AXES))
-                landed = sol.success
-                for j, name in enumerate(LOOKUP_VARS):
-                    out[need, j] = np.where(landed, getattr(sol, name), np.nan)
-                source[need] = np.where(landed, Source.SOLVED, source[need])
+        # points to solve: in rough cells (refine), and flagged or outside (direct)
+        rough = (source == Source.ROUGH) if refine else np.zeros(n, dtype=bool)
+        need = np.flatnonzero(rough | (source >= Source.INVALID) if direct else rough)
+        if need.size:
+            sol = solve_many(*(flat[name][need] for name in AXES), parallel=need.size >= 256)
+            # a rough point may rebound when solved: it is then beyond the bounce line,
+            # as the table would say elsewhere (unless ``direct`` asks for any landing)
+            keep = sol.success if direct else sol.status == Status.LANDED
+            for j, name in enumerate(LOOKUP_VARS):
+                out[need, j] = np.where(keep, getattr(sol, name), np.nan)
+            failed = np.where(sol.bounces > 0, Source.BOUNCES, Source.INVALID)
+            source[need] = np.where(
+                keep, Source.SOLVED, np.where(rough[need], failed, source[need])
+            )
         return Lookup(
             *(out[:, j].reshape(shape) for j in range(len(LOOKUP_VARS))),
             source=source.reshape(shape),
