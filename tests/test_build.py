@@ -307,3 +307,36 @@ def test_bad_options(tmp_path, capsys) -> None:
         == 2
     )
     assert "only used with --backend dask" in capsys.readouterr().err
+
+
+def test_single_node_axes_are_checked_and_refined(tmp_path: Path) -> None:
+    # a grid with one k and one burst node (the basic theory only): the cell check
+    # treats a one-node axis as one cell, and a lookup in a rough cell is the solve
+    from airbag_tables import Source, open_tables, solve
+
+    spec = {
+        "Q": {"start": 0.1, "stop": 4.0, "num": 8, "scale": "log"},
+        "R": {"start": 0.05, "stop": 0.5, "num": 6, "scale": "log"},
+        "S": {"start": 5.0, "stop": 30.0, "num": 4, "scale": "log"},
+        "k": {"values": [0.0]},
+        "burst_psi": {"values": [0.0]},
+        "xi": {"num": 9, "power": 2.0},
+        "eta": {"values": [0.0, 1.0]},
+    }
+    out = tmp_path / "plane.h5"
+    summary = build(Grid.from_spec(spec), out, jobs=1, backend="sequential", progress=False)
+    tables = open_tables(out)
+    assert tables.cell_shape == (8, 5, 3, 1, 1)
+    check = tables.lookup_check
+    assert check["checked"] == summary.checked_cells > 0
+    assert 0 < check["rough"] == summary.rough_cells <= check["checked"]
+    cells, points = tables.cell_midpoints()
+    grade = tables.dataset["lookup_grade"].values[tuple(cells.T)]
+    lo, hi = tables.range("Q")
+    pick = np.flatnonzero((grade > 5) & (grade < 250) & (points["Q"] >= lo) & (points["Q"] <= hi))
+    assert pick.size
+    bag = [float(points[a][pick[0]]) for a in AXES]
+    assert tables.lookup(*bag, refine=False).source == Source.ROUGH
+    res = tables.lookup(*bag)
+    assert res.source == Source.SOLVED
+    assert float(res.N) == solve(*bag[:3]).N
