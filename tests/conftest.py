@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 HERE = Path(__file__).parent
@@ -24,3 +25,25 @@ def read_table1() -> list[dict[str, float]]:
 @pytest.fixture(scope="session")
 def table1() -> list[dict[str, float]]:
     return read_table1()
+
+
+def check_rough_point_is_solved(tables) -> None:
+    """At the midpoint of a rough cell inside the table, the table-only lookup says
+    ``ROUGH`` and the default lookup returns exactly the direct solve."""
+    from airbag_tables import Source, solve
+    from airbag_tables.grid import AXES
+    from airbag_tables.tables import ROUGH_GRADE
+
+    cells, points = tables.cell_midpoints()
+    grade = tables.dataset["lookup_grade"].values[tuple(cells.T)]
+    lo, hi = tables.range("Q")
+    with np.errstate(invalid="ignore"):
+        ok = (grade > ROUGH_GRADE) & (grade < 250) & (points["Q"] >= lo) & (points["Q"] <= hi)
+    assert ok.any()
+    bag = [float(points[a][np.flatnonzero(ok)[0]]) for a in AXES]
+    assert tables.lookup(*bag, refine=False).source == Source.ROUGH
+    res = tables.lookup(*bag)
+    sol = solve(*bag[:3], k=bag[3], burst_psi=bag[4])
+    assert res.source == Source.SOLVED
+    assert float(res.N) == sol.N
+    assert float(res.sigma) == sol.sigma

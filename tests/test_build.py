@@ -21,6 +21,8 @@ from airbag_tables.build import FLOAT_VARS, INT_VARS, build
 from airbag_tables.grid import AXES, Grid
 from airbag_tables.schema import SCHEMA_VERSION
 
+from .conftest import check_rough_point_is_solved
+
 SMALL = {
     "Q": {"start": 0.3, "stop": 3.0, "num": 5},
     "R": {"start": 0.05, "stop": 0.5, "num": 4},
@@ -312,7 +314,7 @@ def test_bad_options(tmp_path, capsys) -> None:
 def test_single_node_axes_are_checked_and_refined(tmp_path: Path) -> None:
     # a grid with one k and one burst node (the basic theory only): the cell check
     # treats a one-node axis as one cell, and a lookup in a rough cell is the solve
-    from airbag_tables import Source, open_tables, solve
+    from airbag_tables import open_tables
 
     spec = {
         "Q": {"start": 0.1, "stop": 4.0, "num": 8, "scale": "log"},
@@ -330,13 +332,4 @@ def test_single_node_axes_are_checked_and_refined(tmp_path: Path) -> None:
     check = tables.lookup_check
     assert check["checked"] == summary.checked_cells > 0
     assert 0 < check["rough"] == summary.rough_cells <= check["checked"]
-    cells, points = tables.cell_midpoints()
-    grade = tables.dataset["lookup_grade"].values[tuple(cells.T)]
-    lo, hi = tables.range("Q")
-    pick = np.flatnonzero((grade > 5) & (grade < 250) & (points["Q"] >= lo) & (points["Q"] <= hi))
-    assert pick.size
-    bag = [float(points[a][pick[0]]) for a in AXES]
-    assert tables.lookup(*bag, refine=False).source == Source.ROUGH
-    res = tables.lookup(*bag)
-    assert res.source == Source.SOLVED
-    assert float(res.N) == solve(*bag[:3]).N
+    check_rough_point_is_solved(tables)

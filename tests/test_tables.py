@@ -14,7 +14,8 @@ from airbag_tables.build import DEFAULT_TABLE_PATH
 from airbag_tables.grid import AXES, DEFAULT_GRID
 from airbag_tables.limits import LOOKUP_TOLERANCE
 from airbag_tables.schema import GRADE_SCALE, GRADE_UNCHECKED, SCHEMA_VERSION
-from airbag_tables.tables import ROUGH_GRADE
+
+from .conftest import check_rough_point_is_solved
 
 
 @pytest.fixture(scope="module")
@@ -150,18 +151,7 @@ def test_cell_grades_are_the_midpoint_errors(tables) -> None:
 
 def test_rough_points_are_solved(tables) -> None:
     # one rough cell's midpoint: the default lookup returns the direct solve there
-    cells, points = tables.cell_midpoints()
-    grade = tables.dataset["lookup_grade"].values[tuple(cells.T)]
-    ok = np.isfinite(points["Q"]) & (grade > ROUGH_GRADE) & (grade < 250)
-    p = np.flatnonzero(ok)[0]
-    bag = [float(points[a][p]) for a in AXES]
-    table_only = tables.lookup(*bag, refine=False)
-    assert table_only.source == Source.ROUGH
-    res = tables.lookup(*bag)
-    sol = solve(*bag[:3], k=bag[3], burst_psi=bag[4])
-    assert res.source == Source.SOLVED
-    assert float(res.N) == pytest.approx(sol.N, rel=1e-12)
-    assert float(res.sigma) == pytest.approx(sol.sigma, rel=1e-12)
+    check_rough_point_is_solved(tables)
 
 
 def test_bounce_region_is_flagged_not_smeared(tables) -> None:
