@@ -59,9 +59,12 @@ def _same_bits(a: np.ndarray, b: np.ndarray) -> bool:
 @pytest.mark.parametrize("explicit", [False, True])
 def test_defaults_bit_identical_to_before_the_options(explicit: bool) -> None:
     ref = np.load(BEFORE)
-    points = _sample(280, 0.3, seed=20261213)
-    for name, p in zip(("Q", "R", "S", "k", "burst_psi"), points, strict=True):
-        assert _same_bits(p, ref[name]), "the accuracy sample changed"
+    # the stored inputs, not a fresh draw: numpy's exp and log may differ in the last
+    # bit between CPUs (SIMD dispatch), and the sample is drawn through them
+    points = tuple(ref[name] for name in ("Q", "R", "S", "k", "burst_psi"))
+    drawn = _sample(280, 0.3, seed=20261213)
+    for p, d in zip(points, drawn, strict=True):
+        np.testing.assert_allclose(d, p, rtol=1e-15, err_msg="the accuracy sample changed")
     kw = {}
     if explicit:
         kw = {
