@@ -1,15 +1,18 @@
-"""Lookup accuracy: table interpolation against direct solves inside the useful region.
+"""Lookup accuracy: table interpolation against direct solves, in the useful region or
+over the whole landed side.
 
 Draws random off-grid points over the whole table (log-uniform in Q, R, S; uniform in
-k and burst), keeps those whose direct solve lies in the useful region
-(5 <= N <= 14, sigma <= 0.5, T1 <= 3), and prints the distribution of the lookup error:
+k and burst), keeps those whose direct solve lies in the region (``--region useful``,
+the default: 5 <= N <= 14, sigma <= 0.5, T1 <= 3; ``--region landed``: every one-stroke
+landing with 3 <= N <= 25 g, the landed side a data chart draws), and prints the
+distribution of the lookup error and the share of points solved directly:
 relative in N, absolute in sigma and T1; for the default lookup (which solves the
 points in cells whose checked error is above half the tolerance) and the table alone
 (``refine=False``).
 
 Run (from the repository root):
     python -m benchmarks.lookup_accuracy [--table PATH] [--points 2000] [--chart PNG]
-                                         [--k K] [--burst-psi B]
+                                         [--k K] [--burst-psi B] [--region landed]
 
 ``--chart`` also draws the distributions (the share of points above each error, default
 and table only, with the targets) to a PNG or SVG file.
@@ -24,18 +27,26 @@ import numpy as np
 from airbag_tables import Source, open_tables
 from airbag_tables.core.limits import LOOKUP_TOLERANCE, MAX_LOADING_LB_FT2
 from airbag_tables.core.units import loading_parameter
-from tests.sampling import measure
+from tests.sampling import REGIONS, measure
 
 
-def report(err: dict[str, np.ndarray], n: int) -> None:
-    """Print the error distribution, over all S and at practical loadings."""
+def report(err: dict[str, np.ndarray], n: int, region: str) -> None:
+    """Print the error distribution, over all S, at practical loadings and (landed
+    side) in three bands of S."""
     n_valid = int(err["valid"].sum())
     counts = {s.name: int(np.sum(err["source"] == s)) for s in Source}
     print(
-        f"{n} useful points; {n_valid} with values ("
+        f"{n} {region} points; {n_valid} with values ("
         + ", ".join(f"{k} {v}" for k, v in counts.items() if v)
-        + f"), {n - n_valid} flagged invalid"
+        + f"), {n - n_valid} flagged invalid; "
+        + f"solved directly: {100 * counts['SOLVED'] / n:.1f} %"
     )
+    bands = []
+    if region == "landed":
+        bands = [
+            (f"{lo:g} <= S < {hi:g}", (err["S"] >= lo) & (err["S"] < hi))
+            for lo, hi in ((0.0, 3.0), (3.0, 10.0), (10.0, np.inf))
+        ]
     # S >= 6.05 is a loading below the study's practical limit of 350 lb/ft^2
     s_practical = loading_parameter(mass_lb=MAX_LOADING_LB_FT2, base_area_ft2=1.0)
     for label, mask in (
@@ -44,6 +55,7 @@ def report(err: dict[str, np.ndarray], n: int) -> None:
             f"S >= {s_practical:.2f} (loading <= {MAX_LOADING_LB_FT2:g} lb/ft^2)",
             err["S"] >= s_practical,
         ),
+        *bands,
     ):
         print(f"{label}: {int(mask.sum())} points")
         print(f"{'':8} {'median':>9} {'p90':>9} {'p99':>9} {'max':>9}   target p99")
@@ -58,7 +70,7 @@ def report(err: dict[str, np.ndarray], n: int) -> None:
             )
 
 
-def chart(errors: dict[str, dict[str, np.ndarray]], path: str) -> None:
+def chart(errors: dict[str, dict[str, np.ndarray]], path: str, region: str) -> None:
     """Exceedance curves of the three errors, one panel each, with the targets."""
     import matplotlib
 
@@ -78,10 +90,11 @@ def chart(errors: dict[str, dict[str, np.ndarray]], path: str) -> None:
         ax.set_xlabel(label)
         ax.set_ylim(3e-4, 1.2)
         ax.grid(True, which="both", lw=0.3)
-    axes[0].set_ylabel("share of useful points with a larger error")
+    axes[0].set_ylabel("share of points with a larger error")
     axes[0].legend(loc="lower left", fontsize=8)
     n = next(iter(errors.values()))["N"].size
-    fig.suptitle(f"Lookup error at {n} random useful bags (all S, k, burst) against direct solves")
+    what = "useful bags" if region == "useful" else "one-stroke landings, 3-25 g"
+    fig.suptitle(f"Lookup error at {n} random {what} (all S, k, burst) against direct solves")
     fig.savefig(path, dpi=110)
     plt.close(fig)
     print(f"chart written to {path}")
@@ -94,17 +107,18 @@ def main() -> None:
     parser.add_argument("--chart", default=None, help="also draw the distributions (PNG/SVG)")
     parser.add_argument("--k", type=float, default=None, help="hold k fixed (e.g. 0)")
     parser.add_argument("--burst-psi", type=float, default=None, help="hold the burst fixed")
+    parser.add_argument("--region", choices=REGIONS, default="useful")
     args = parser.parse_args()
     tables = open_tables(args.table)
     fixed = {a: v for a, v in (("k", args.k), ("burst_psi", args.burst_psi)) if v is not None}
     errors = {}
     for refine, title in ((True, "lookup (default)"), (False, "table only (refine=False)")):
         print(f"== {title}" + "".join(f", {a} = {v:g}" for a, v in fixed.items()))
-        errors[title] = measure(tables, args.points, refine=refine, fixed=fixed)
-        report(errors[title], args.points)
+        errors[title] = measure(tables, args.points, refine=refine, fixed=fixed, region=args.region)
+        report(errors[title], args.points, args.region)
         print()
     if args.chart:
-        chart(errors, args.chart)
+        chart(errors, args.chart, args.region)
 
 
 if __name__ == "__main__":

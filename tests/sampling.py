@@ -1,9 +1,14 @@
-"""Random useful bags and the lookup's errors there: a sample both the tests and the
-accuracy benchmark draw (``python -m benchmarks.lookup_accuracy``).
+"""Random bags of a region and the lookup's errors there: a sample both the tests and
+the accuracy benchmark draw (``python -m benchmarks.lookup_accuracy``).
 
 Points are drawn over the whole table (log-uniform in Q, R, S; uniform in k and burst)
-and kept where a direct solve lies in the study's useful region (5 <= N <= 14,
-sigma <= 0.5, T1 <= 3); the lookup is compared with those direct solves.
+and kept where a direct solve lies in the region:
+
+* ``"useful"``: the study's useful region (5 <= N <= 14, sigma <= 0.5, T1 <= 3);
+* ``"landed"``: the landed side a data chart draws, one-stroke landings with
+  N in :data:`airbag_tables.core.limits.CHART_N_RANGE` (3-25 g).
+
+The lookup is compared with those direct solves.
 """
 
 from __future__ import annotations
@@ -11,12 +16,29 @@ from __future__ import annotations
 import numpy as np
 
 from airbag_tables import Status, solve_many
-from airbag_tables.core.limits import USEFUL
+from airbag_tables.core.limits import CHART_N_RANGE, USEFUL
 from airbag_tables.table.grid import AXES
 
+REGIONS: tuple[str, ...] = ("useful", "landed")
 
-def useful_sample(tables, n: int, seed: int, fixed=None) -> dict[str, np.ndarray]:
-    """``n`` random points whose direct solve lies in the useful region.
+
+def in_region(sol, region: str) -> np.ndarray:
+    """True where direct solves ``sol`` lie in ``region`` (module doc)."""
+    landed = sol.status == Status.LANDED
+    if region == "useful":
+        return landed & USEFUL.contains(sol.N, sol.sigma, sol.T1)
+    if region == "landed":
+        lo, hi = CHART_N_RANGE
+        with np.errstate(invalid="ignore"):
+            return landed & (sol.bounces == 0) & (sol.N >= lo) & (sol.N <= hi)
+    msg = f"region must be one of {REGIONS}, got {region!r}"
+    raise ValueError(msg)
+
+
+def region_sample(
+    tables, n: int, seed: int, fixed=None, region: str = "useful"
+) -> dict[str, np.ndarray]:
+    """``n`` random points whose direct solve lies in ``region``.
 
     ``fixed`` maps axis names to values held fixed (``{"k": 0.0, "burst_psi": 0.0}``).
     """
@@ -25,7 +47,7 @@ def useful_sample(tables, n: int, seed: int, fixed=None) -> dict[str, np.ndarray
     pts: dict[str, list[np.ndarray]] = {a: [] for a in AXES}
     have = 0
     while have < n:
-        m = 20 * n
+        m = 20 * n if region == "useful" else 4 * n
         draw = {}
         for a in tables.grid.axes:
             lo, hi = a.values[0], a.values[-1]
@@ -35,19 +57,24 @@ def useful_sample(tables, n: int, seed: int, fixed=None) -> dict[str, np.ndarray
                 draw[a.name] = np.exp(rng.uniform(np.log(lo), np.log(hi), m))
             else:
                 draw[a.name] = rng.uniform(lo, hi, m)
-        sol = solve_many(*(draw[a] for a in AXES))
-        ok = (sol.status == Status.LANDED) & USEFUL.contains(sol.N, sol.sigma, sol.T1)
+        ok = in_region(solve_many(*(draw[a] for a in AXES)), region)
         for a in AXES:
             pts[a].append(draw[a][ok])
         have += int(ok.sum())
     return {a: np.concatenate(v)[:n] for a, v in pts.items()}
 
 
+def useful_sample(tables, n: int, seed: int, fixed=None) -> dict[str, np.ndarray]:
+    """``n`` random points whose direct solve lies in the useful region."""
+    return region_sample(tables, n, seed, fixed, "useful")
+
+
 def measure(
-    tables, n: int, seed: int = 11, refine: bool = True, fixed=None
+    tables, n: int, seed: int = 11, refine: bool = True, fixed=None, region: str = "useful"
 ) -> dict[str, np.ndarray]:
-    """Errors of the lookup at ``n`` useful points: N relative, sigma and T1 absolute."""
-    pts = useful_sample(tables, n, seed, fixed)
+    """Errors of the lookup at ``n`` points of ``region``: N relative, sigma and T1
+    absolute; with the points' S and the lookup's sources."""
+    pts = region_sample(tables, n, seed, fixed, region)
     sol = solve_many(*(pts[a] for a in AXES))
     look = tables.lookup(*(pts[a] for a in AXES), refine=refine)
     valid = look.valid

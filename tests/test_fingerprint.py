@@ -48,8 +48,10 @@ def test_probe_covers_every_regime(probe) -> None:
     assert np.any(probe["bounces"] > 0)
     assert np.any(np.isnan(probe["Q_bounce"]))
     assert np.any(np.isfinite(probe["Q_bounce"]))
-    # lookups of every kind: cubic, 2-point, rough (table only) and solved (refined)
-    assert {0, 1, 2, 5} <= set(np.unique(probe["table_only_source"]).tolist())
+    # lookups of every kind: cubic, 2-point and beyond the bounce line (no cell
+    # checked), rough (table only) and solved (refined)
+    assert {0, 1, 5} <= set(np.unique(probe["interpolated_source"]).tolist())
+    assert {2, 5} <= set(np.unique(probe["table_only_source"]).tolist())
     assert 3 in set(np.unique(probe["lookup_source"]).tolist())
     # graded cells that are neither unchecked nor failed
     g = probe["lookup_grade"]

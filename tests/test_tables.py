@@ -254,3 +254,39 @@ def test_default_table_is_opened_once_per_file_version(tmp_path, monkeypatch) ->
 
     os.utime(copy, ns=(0, 10**9))  # "rebuilt": another modification time
     assert tm.default_tables() is not first
+
+
+def _landed_cells(tables, pts: dict[str, np.ndarray]) -> np.ndarray:
+    """Index of the landed-side cell of each point, through the table's own burst
+    threshold and bounce line (as the lookup maps it); -1 rows where it has none."""
+    from airbag_tables.table.coords import burst_cap, eta_of, xi_of
+    from airbag_tables.table.interpolation import _stage_parallel
+
+    st = tables.stages
+    n = pts["Q"].size
+    V = np.stack([np.zeros(n), np.log(pts["R"]), np.log(pts["S"]), pts["k"], np.zeros(n)], -1)
+    out, src = np.empty((n, 1)), np.empty(n, dtype=np.int8)
+    _stage_parallel(st.burst_threshold[0], st.burst_threshold[1], *st.burst_threshold[2],
+                    V, out, src)  # fmt: skip
+    cap = burst_cap(np.exp(out[:, 0]), st.b_max)
+    V[:, 4] = [eta_of(b, c) for b, c in zip(pts["burst_psi"], cap, strict=True)]
+    _stage_parallel(st.bounce_line[0], st.bounce_line[1], *st.bounce_line[2], V, out, src)
+    V[:, 0] = xi_of(np.log(pts["Q"]), out[:, 0], st.log_q_max)
+    cells = np.full((n, 5), -1)
+    ok = (V[:, 0] >= 0) & (V[:, 0] <= 1) & (V[:, 4] <= 1)
+    for ax, nd in enumerate(st.landed[2]):
+        cells[ok, ax] = np.clip(np.searchsorted(nd, V[ok, ax], side="right") - 1, 0, len(nd) - 2)
+    return cells
+
+
+def test_chart_range_lies_in_checked_cells(tables) -> None:
+    # 3,000 random one-stroke landings with 3 <= N <= 25 g (CHART_N_RANGE; about 400 of
+    # them useful bags): every one whose cell the table has lies in a checked cell.
+    from .sampling import region_sample
+
+    grade = tables.dataset["lookup_grade"].values
+    pts = region_sample(tables, 3000, seed=17, region="landed")
+    cells = _landed_cells(tables, pts)
+    has = cells[:, 0] >= 0
+    assert has.mean() > 0.98
+    assert np.count_nonzero(grade[tuple(cells[has].T)] == GRADE_UNCHECKED) == 0

@@ -78,3 +78,8 @@ DEFAULT_LOADINGS: tuple[float, ...] = (3.0, 6.0, 10.0, 15.0, 20.0, 30.0)
 #: Accuracy the table lookup keeps inside the useful region (99th percentile): the
 #: relative error in N and the absolute errors in sigma and T1 [-].
 LOOKUP_TOLERANCE: dict[str, float] = {"N": 0.005, "sigma": 0.005, "T1": 0.01}
+
+#: Peak retardations [g] of the landed side that a data chart draws: the domain of the
+#: table-alone accuracy target (one-stroke landings with N in this range, at any S, k
+#: and burst in the table; ``python -m benchmarks.lookup_accuracy --region landed``).
+CHART_N_RANGE: tuple[float, float] = (3.0, 25.0)

@@ -82,6 +82,37 @@ def _label_spots(cset: Any, frac: float, xlim: tuple, ylim: tuple, placed: list)
     return spots
 
 
+def data_chart_values(
+    tables: Tables, S: float, k: float = 0.0, burst_psi: float = 0.0, *, resolution: int = 160
+) -> tuple[np.ndarray, np.ndarray, Any]:
+    """The values a data chart draws: the default lookup over the table's (Q, R) plane.
+
+    Parameters
+    ----------
+    tables : Tables
+        An opened table.
+    S : float
+        Bag-loading parameter [-].
+    k : float, optional
+        Linear fabric stretch [-].
+    burst_psi : float, optional
+        Patch burst pressure, gauge [psi].
+    resolution : int, optional
+        Points along each axis, log-spaced over the table's Q and R ranges.
+
+    Returns
+    -------
+    QQ, RR : ndarray, shape (resolution, resolution)
+        Orifice and bag-height parameters [-] (R along the first axis).
+    Lookup
+        The lookup at those points.
+    """
+    q_lo, q_hi = tables.range("Q")
+    r_lo, r_hi = tables.range("R")
+    QQ, RR = np.meshgrid(np.geomspace(q_lo, q_hi, resolution), np.geomspace(r_lo, r_hi, resolution))
+    return QQ, RR, tables.lookup(QQ, RR, S, k, burst_psi)
+
+
 def data_chart(
     tables: Tables,
     S: float,
@@ -117,10 +148,7 @@ def data_chart(
     plt = _pyplot()
     q_lo, q_hi = tables.range("Q")
     r_lo, r_hi = tables.range("R")
-    Q = np.geomspace(q_lo, q_hi, resolution)
-    R = np.geomspace(r_lo, r_hi, resolution)
-    QQ, RR = np.meshgrid(Q, R)
-    res = tables.lookup(QQ, RR, S, k, burst_psi)
+    QQ, RR, res = data_chart_values(tables, S, k, burst_psi, resolution=resolution)
     fig, ax = plt.subplots(figsize=(10.5, 6.4), constrained_layout=True)
     useful = res.useful.astype(float)
     ax.contourf(QQ, RR, useful, levels=[0.5, 1.5], colors=["#d8ecd0"])

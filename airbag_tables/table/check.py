@@ -1,10 +1,11 @@
 """The build's check of the lookup, cell by cell.
 
-Every landed-side cell next to the useful region (a corner in the useful region widened
-by :data:`CHECK_MARGIN`) is solved directly at its midpoint, in the lookup's own
-coordinates, where interpolation error peaks; its ``lookup_grade`` is the lookup's error
-there over the tolerance (:data:`airbag_tables.core.limits.LOOKUP_TOLERANCE`), times
-``GRADE_SCALE``. A lookup solves the points of cells graded rough
+Every landed-side cell that a data chart draws (a corner with N in
+:data:`airbag_tables.core.limits.CHART_N_RANGE` widened by :data:`CHECK_MARGIN_N`; the
+study's useful region lies inside) is solved directly at its midpoint, in the lookup's
+own coordinates, where interpolation error peaks; its ``lookup_grade`` is the lookup's
+error there over the tolerance (:data:`airbag_tables.core.limits.LOOKUP_TOLERANCE`),
+times ``GRADE_SCALE``. A lookup solves the points of cells graded rough
 (:func:`.interpolation.rough_grade`).
 """
 
@@ -15,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from ..core.limits import LOOKUP_TOLERANCE, USEFUL
+from ..core.limits import CHART_N_RANGE, LOOKUP_TOLERANCE
 from ..solver import Status, solve_many
 from .coords import burst_cap, burst_of, from_smooth, log_q_of
 from .grid import AXES
@@ -23,17 +24,17 @@ from .interpolation import Source, _stage_parallel
 from .lookup import Tables
 from .schema import GRADE_FAILED, GRADE_SCALE, GRADE_UNCHECKED
 
-#: Cells are checked where a corner lies in the useful region widened by these margins:
-#: N_min lower, N_max higher [g], sigma_max and T1_max higher [-]. Measured: of 3,951
-#: random useful bags none lies in an unchecked cell (3 without margins).
-CHECK_MARGIN: tuple[float, float, float, float] = (1.0, 1.0, 0.05, 0.25)
+#: Cells are checked where a corner's N lies in the chart range widened by this [g] on
+#: both sides: 2-26 g. Measured (``tests/test_tables.py``): no random one-stroke landing
+#: with 3 <= N <= 25 g, and no useful bag, lies in an unchecked cell.
+CHECK_MARGIN_N: float = 1.0
 
 
 def cell_midpoints(tables: Tables) -> tuple[np.ndarray, dict[str, np.ndarray]]:
-    """The landed-side cells next to the useful region, and the bag at each midpoint.
+    """The landed-side cells a data chart draws, and the bag at each midpoint.
 
-    A cell is next to the useful region when one of its corners lies in the useful
-    region widened by :data:`CHECK_MARGIN`. Its midpoint is the middle of the cell
+    A cell is checked when one of its corners has N in the chart range widened by
+    :data:`CHECK_MARGIN_N`. Its midpoint is the middle of the cell
     in the lookup's coordinates (xi, log R, log S, k, eta), where the error of
     interpolation is largest, mapped to a bag through the table's own bounce line
     and burst threshold, as a lookup maps it back.
@@ -53,14 +54,8 @@ def cell_midpoints(tables: Tables) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     """
     st = tables.stages
     values, _, nodes = st.landed
-    N, sigma, T1, _ = np.moveaxis(from_smooth(values), -1, 0)
-    n_lo, n_hi, s_hi, t_hi = CHECK_MARGIN
-    near = (
-        (N >= USEFUL.N_min - n_lo)
-        & (N <= USEFUL.N_max + n_hi)
-        & (sigma <= USEFUL.sigma_max + s_hi)
-        & (T1 <= USEFUL.T1_max + t_hi)
-    )
+    N = from_smooth(values)[..., 0]
+    near = (N >= CHART_N_RANGE[0] - CHECK_MARGIN_N) & (N <= CHART_N_RANGE[1] + CHECK_MARGIN_N)
     for ax in range(5):  # a cell is near when one of its corners is
         if near.shape[ax] > 1:
             near = np.logical_or(
@@ -117,8 +112,8 @@ def grade_cells(
     -------
     ndarray of uint8, shape ``tables.cell_shape``
         ``ceil(GRADE_SCALE * max(err_N / tol_N, err_sigma / tol_sigma,
-        err_T1 / tol_T1))`` (at most 250), ``GRADE_UNCHECKED`` away from the useful
-        region, ``GRADE_FAILED`` where the lookup fails at the midpoint.
+        err_T1 / tol_T1))`` (at most 250), ``GRADE_UNCHECKED`` away from the chart's
+        range, ``GRADE_FAILED`` where the lookup fails at the midpoint.
     """
     grade = np.full(tables.cell_shape, GRADE_UNCHECKED, dtype=np.uint8)
     g = np.full(len(cells), GRADE_FAILED, dtype=np.uint8)
@@ -152,7 +147,7 @@ def _solve_points(chunk: int, points: dict[str, np.ndarray]) -> tuple[int, dict[
 
 
 def check_cells(ds: Any, *, progress: bool = True) -> np.ndarray:
-    """Check the lookup in every landed-side cell next to the useful region.
+    """Check the lookup in every landed-side cell a data chart draws.
 
     Solves the midpoint of each cell directly, in parallel under the joblib
     configuration in force, and grades the cell by the lookup's error there

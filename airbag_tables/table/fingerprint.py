@@ -90,14 +90,16 @@ def probe_values() -> dict[str, np.ndarray]:
     -------
     dict of str to ndarray
         One array per stored variable of the probe table (``lookup_grade`` included),
-        and ``lookup_*`` / ``table_only_*`` / ``source*`` / ``Q_bounce_lookup`` of the
-        probe lookups.
+        and ``lookup_*`` / ``table_only_*`` / ``interpolated_*`` / ``Q_bounce_lookup`` of the
+        probe lookups (``interpolated_*``: the same table with no cell checked).
     """
+    import xarray as xr
     from joblib import parallel_config
 
     from .compute import table_dataset
     from .grid import Grid
     from .lookup import Tables
+    from .schema import GRADE_UNCHECKED
 
     grid = Grid.from_spec(PROBE_SPEC)
     with parallel_config(backend="sequential"):
@@ -112,8 +114,17 @@ def probe_values() -> dict[str, np.ndarray]:
     pts["k"][half:] = 0.0
     pts["burst_psi"][half:] = 0.0
     args = [pts[a] for a in ("Q", "R", "S", "k", "burst_psi")]
-    for kind, refine in (("lookup", True), ("table_only", False)):
-        res = tables.lookup(*args, refine=refine)
+    # the probe's cells are coarse, so the check grades every one it covers rough: a
+    # third kind looks up the same table with no cell checked, the interpolation alone
+    # (cubic and 2-point stencils)
+    unchecked = ds.assign(lookup_grade=xr.full_like(ds["lookup_grade"], GRADE_UNCHECKED))
+    kinds = (
+        ("lookup", tables, True),
+        ("table_only", tables, False),
+        ("interpolated", Tables.from_dataset(unchecked, Path("probe")), False),
+    )
+    for kind, tab, refine in kinds:
+        res = tab.lookup(*args, refine=refine)
         for name in ("N", "sigma", "T1", "residual_energy", "source"):
             values[f"{kind}_{name}"] = np.asarray(getattr(res, name))
     values["Q_bounce_lookup"] = tables.bounce_line(*args[1:])

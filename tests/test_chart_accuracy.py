@@ -1,0 +1,89 @@
+"""The data chart's values against direct solves, on the landed side, at loadings
+between the table's nodes: the contours a designer reads.
+
+The chart draws the default lookup over the table's (Q, R) plane
+(:func:`airbag_tables.output.charts.data_chart_values`); every one-stroke landing with
+N in the chart range (3-25 g) is compared with ``solve_many`` at the same point.
+
+* The target (issue "The chart database accurate on its own"): the lookup tolerance on
+  the 99th percentile and twice it on the largest error (90 x 90 points per plane). Met
+  at S = 10 and 25; the other planes are strict expected failures with their measured
+  figures, so that the test reports when they start to pass.
+* What the table achieves today, as a guard against a worse table or check: the 99th
+  percentile within twice the tolerance on every plane. (Before the check covered the
+  chart range, the 99th percentile in N was 2.0 % at S = 7.26, 2.9 % with k = 0.25 and
+  2.5 % with a 5 psi patch at S = 4.1.)
+"""
+
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+import pytest
+
+from airbag_tables import Status, open_tables, solve_many
+from airbag_tables.core.limits import CHART_N_RANGE, LOOKUP_TOLERANCE
+from airbag_tables.output.charts import data_chart_values
+
+
+def _missed(reason: str):
+    return pytest.mark.xfail(strict=True, reason=f"measured: {reason}")
+
+
+#: (S, k, burst_psi): the issue's off-node loadings on the basic chart, and the study's
+#: extensible-fabric and 5 psi patch charts at an off-node loading.
+PLANES = [(7.26, 0.0, 0.0), (2.2, 0.0, 0.0), (10.0, 0.0, 0.0), (25.0, 0.0, 0.0),
+          (7.26, 0.25, 0.0), (4.1, 0.0, 5.0)]  # fmt: skip
+TARGET_MISSED = {
+    (7.26, 0.0, 0.0): "N p99 0.92 %, max 1.07 %",
+    (2.2, 0.0, 0.0): "N p99 0.60 %, max 1.03 %",
+    (7.26, 0.25, 0.0): "N p99 0.77 %, max 1.67 %",
+    (4.1, 0.0, 5.0): "N p99 0.52 %, T1 max 0.021",
+}
+
+
+@pytest.fixture(scope="module")
+def tables():
+    return open_tables()
+
+
+@functools.cache  # both tests read the same planes
+def _chart_errors(tables, S: float, k: float, burst_psi: float) -> dict[str, np.ndarray]:
+    QQ, RR, res = data_chart_values(tables, S, k, burst_psi, resolution=90)
+    nodes = tables.grid.axis("S").array
+    assert np.min(np.abs(np.log(nodes / S))) > 0.01  # between nodes
+    sol = solve_many(QQ, RR, S, k, burst_psi)
+    lo, hi = CHART_N_RANGE
+    with np.errstate(invalid="ignore"):
+        drawn = (sol.status == Status.LANDED) & (sol.bounces == 0)
+        drawn &= (sol.N >= lo) & (sol.N <= hi)
+    assert drawn.sum() > 1000
+    # the chart has a value wherever it should draw one, apart from points next to the
+    # bounce line, where the table's line and the direct one differ by a hair
+    assert np.mean(res.valid[drawn]) > 0.995
+    both = drawn & res.valid
+    return {
+        "N": np.abs(res.N[both] / sol.N[both] - 1),
+        "sigma": np.abs(res.sigma[both] - sol.sigma[both]),
+        "T1": np.abs(res.T1[both] - sol.T1[both]),
+    }
+
+
+@pytest.mark.parametrize(
+    ("S", "k", "burst_psi"),
+    [pytest.param(*p, marks=_missed(TARGET_MISSED[p])) if p in TARGET_MISSED else p
+     for p in PLANES],
+)  # fmt: skip
+def test_data_chart_values_meet_the_tolerance(tables, S, k, burst_psi) -> None:
+    for name, e in _chart_errors(tables, S, k, burst_psi).items():
+        tol = LOOKUP_TOLERANCE[name]
+        assert np.percentile(e, 99) <= tol, (name, np.percentile(e, 99))
+        assert e.max() <= 2 * tol, (name, e.max())
+
+
+@pytest.mark.parametrize(("S", "k", "burst_psi"), PLANES)
+def test_data_chart_values_within_twice_the_tolerance(tables, S, k, burst_psi) -> None:
+    for name, e in _chart_errors(tables, S, k, burst_psi).items():
+        tol = LOOKUP_TOLERANCE[name]
+        assert np.percentile(e, 99) <= 2 * tol, (name, np.percentile(e, 99))
