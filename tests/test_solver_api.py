@@ -81,6 +81,7 @@ def test_custom_linear_law_equals_builtin_k() -> None:
     np.testing.assert_array_equal(a.history.retardation, b.history.retardation)
 
 
+@pytest.mark.slow  # a custom law compiled afresh: about 9 s
 def test_custom_law_whose_capacity_vanishes_is_a_status() -> None:
     # A (non-physical) fabric that shrinks under pressure, g = 1 - (P - 1)/2: the bag's
     # capacity g eps + beta g' vanishes at P = 1.25, where dP/dT is infinite. The

@@ -119,6 +119,17 @@ def test_small_orifice_bounces_then_lands() -> None:
     assert sol.T1 > 3
 
 
+def test_k_zero_is_the_basic_theory_of_the_reference() -> None:
+    # With k = 0 the extensible equations reduce to the basic theory's (g = 1, g' = 0):
+    # against the independent integration of eqs. (1) and (2) (tests/reference.py)
+    ref = reference_solve(1.38, 0.179, 22.2, k=0.0)
+    a = solve(1.38, 0.179, 22.2, k=0.0)
+    assert a.N == pytest.approx(ref.N, rel=1e-4)
+    assert a.sigma == pytest.approx(ref.sigma, abs=1e-4)
+    assert a.T1 == pytest.approx(ref.T1, abs=1e-4)
+
+
+@pytest.mark.slow  # a custom law compiled afresh: about 9 s
 def test_k_zero_is_the_inextensible_bag_of_the_basic_theory() -> None:
     # With k = 0 the extensible equations must reduce to the basic theory's: g(P) = 1,
     # g'(P) = 0. Written here as a fabric law of its own, the rigid bag runs through the
@@ -130,12 +141,6 @@ def test_k_zero_is_the_inextensible_bag_of_the_basic_theory() -> None:
         a = solve(Q, R, S, k=0.0, burst_psi=burst)
         b = solve(Q, R, S, burst_psi=burst, fabric=rigid)
         assert [getattr(a, f) for f in fields] == [getattr(b, f) for f in fields]
-    # ... and against the independent integration of eqs. (1) and (2) (tests/reference.py)
-    ref = reference_solve(1.38, 0.179, 22.2, k=0.0)
-    a = solve(1.38, 0.179, 22.2, k=0.0)
-    assert a.N == pytest.approx(ref.N, rel=1e-4)
-    assert a.sigma == pytest.approx(ref.sigma, abs=1e-4)
-    assert a.T1 == pytest.approx(ref.T1, abs=1e-4)
 
 
 def test_small_k_approaches_the_basic_theory_linearly() -> None:

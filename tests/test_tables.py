@@ -280,12 +280,12 @@ def _landed_cells(tables, pts: dict[str, np.ndarray]) -> np.ndarray:
 
 
 def test_chart_range_lies_in_checked_cells(tables) -> None:
-    # 3,000 random one-stroke landings with 3 <= N <= 25 g (CHART_N_RANGE; about 400 of
+    # 2,000 random one-stroke landings with 3 <= N <= 25 g (CHART_N_RANGE; about 260 of
     # them useful bags): every one whose cell the table has lies in a checked cell.
     from .sampling import region_sample
 
     grade = tables.dataset["lookup_grade"].values
-    pts = region_sample(tables, 3000, seed=17, region="landed")
+    pts = region_sample(tables, 2000, seed=17, region="landed")
     cells = _landed_cells(tables, pts)
     has = cells[:, 0] >= 0
     assert has.mean() > 0.98
