@@ -215,7 +215,7 @@ class _Margin:
             return self.cache[lr]
         out = None
         qa = self._lower(self.cN, lr, lq0)
-        qb = None if qa is None else self._lower(self.cT, lr, lq0)
+        qb = None if qa is None else self._lower_T1(lr, lq0, qa)
         if qa is not None and qb is not None:
             q0 = max(qa, qb)
             if not math.isfinite(q0):
@@ -223,6 +223,17 @@ class _Margin:
             out = None if q0 is None else self._least_sigma(lr, q0)
         self.cache[lr] = out
         return out
+
+    def _lower_T1(self, lr: float, lq0: float, qa: float) -> float | None:
+        """:meth:`_lower` of the T1 limit, given the N limit's orifice ``qa``: T1 falls
+        as the orifice grows, so where the N limit's bag already meets the T1 limit
+        every larger orifice does too, and ``qa`` is the answer (the T1 contour then
+        lies at smaller orifices, often far off or beyond the bounce line, and is
+        costly to trace)."""
+        at_qa = self.cN.cache.get(lr) if math.isfinite(qa) else None
+        if at_qa is not None and at_qa[1].T1 <= self.cT.N_c:
+            return qa
+        return self._lower(self.cT, lr, lq0)
 
     def _landed_edge(self, lr: float, lq0: float) -> float | None:
         """The smallest orifice that lands in one stroke at this height (bisection)."""
