@@ -7,7 +7,6 @@ import warnings
 from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.optimize import brentq, root_scalar
 
 from ...core.limits import LOOKUP_TOLERANCE, USEFUL
 from ...core.validation import check_scalar
@@ -63,6 +62,8 @@ class _Contour:
     def at(self, lr: float, lq0: float) -> tuple[float, Solution] | None:
         if lr in self.cache:
             return self.cache[lr]
+        from scipy.optimize import brentq, root_scalar  # on use: a slow import for a cold start
+
         lo_lim, hi_lim = self.plane.lq_range
         memo: dict[float, Solution] = {}
         lq0, w = self._guess(lr, lq0)

@@ -7,7 +7,6 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from scipy.optimize import brentq, minimize_scalar, root_scalar
 
 from ...core.limits import USEFUL
 from ...core.validation import check_scalar
@@ -138,6 +137,8 @@ def height_for(
         return lq - lq_g
 
     def polish(z0: tuple[float, float]):
+        from scipy.optimize import root_scalar  # on use: a slow import for a cold start
+
         def f(lr: float) -> float:
             if not (p.lr_range[0] - 1.0 <= lr <= p.lr_range[1] + 1.0):
                 return math.nan  # far outside the table (or NaN): no solve
@@ -263,6 +264,8 @@ class _Margin:
                 s = self.bag.solve(lq, lr)
                 return s.sigma if _one_stroke(s) else math.inf
 
+            from scipy.optimize import minimize_scalar  # on use: a slow import for a cold start
+
             res = minimize_scalar(obj, bounds=(q0, q_hi), method="bounded", options={"xatol": 1e-6})
             if np.isfinite(res.fun) and res.fun < s0.sigma:
                 q = float(res.x)
@@ -324,6 +327,8 @@ def shortest_bag(
         meets the limits (the message gives the least sigma found under the N and T1
         limits).
     """
+    from scipy.optimize import brentq  # on use: a slow import for a cold start
+
     bag = _check_plane(tables, S, k, burst_psi)
     N_max = check_scalar("N_max", N_max, low=0.0, low_open=True)
     sigma_max = check_scalar("sigma_max", sigma_max, low=0.0, low_open=True)

@@ -7,7 +7,6 @@ import math
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from scipy.optimize import brentq, minimize_scalar, root
 
 from ...core.limits import LOOKUP_TOLERANCE, USEFUL
 from ...core.validation import check_scalar
@@ -31,25 +30,26 @@ if TYPE_CHECKING:
 
 
 def _hybr(bag: _Bag, p: _Plane, N_t: float, s_t: float):
-    """A seed (lq, lr) refined to both targets by MINPACK's hybrid method (the
-    Jacobian by forward differences of fixed step, so that log Q near 0 is no worse
-    than elsewhere); only a root that it converges to counts (N within 1e-6 relative,
-    sigma within 1e-6), so that points merely within the tolerance (a patch's floor
-    next to the target) are not taken for roots."""
+    """A seed (lq, lr) refined to both targets by direct solves: Newton's method first
+    (the table's seed is close, so a few steps do), MINPACK's hybrid method
+    (``scipy.optimize.root``) from the seed where Newton's does not converge; both
+    take the Jacobian by forward differences of fixed step, so that log Q near 0 is no
+    worse than elsewhere. Only a root that one converges to counts (N within 1e-6
+    relative, sigma within 1e-6), so that points merely within the tolerance (a
+    patch's floor next to the target) are not taken for roots."""
     h = 1e-5
     memo: dict[tuple[float, float], tuple[np.ndarray, Solution]] = {}
-
-    box_lo = np.array([p.lq_range[0], p.lr_range[0]]) - 1.0
-    box_hi = np.array([p.lq_range[1], p.lr_range[1]]) + 1.0
+    box = (p.lq_range[0] - 1.0, p.lq_range[1] + 1.0, p.lr_range[0] - 1.0, p.lr_range[1] + 1.0)
+    far = np.array([1e3, 1e3])
 
     def f(z: np.ndarray) -> np.ndarray:
         key = (float(z[0]), float(z[1]))
-        if not (np.all(np.isfinite(z)) and np.all(z >= box_lo) and np.all(z <= box_hi)):
-            return np.array([1e3, 1e3])  # far outside the table: no solve
+        if not (box[0] <= key[0] <= box[1] and box[2] <= key[1] <= box[3]):
+            return far  # far outside the table (or NaN): no solve
         if key not in memo:
             s = bag.solve(*key)
             memo[key] = (
-                np.array([1e3, 1e3])
+                far
                 if not _one_stroke(s)
                 else np.array([(s.N - N_t) / N_TOL, (s.sigma - s_t) / SIGMA_TOL]),
                 s,
@@ -62,7 +62,40 @@ def _hybr(bag: _Bag, p: _Plane, N_t: float, s_t: float):
             [(f(z + np.array([h, 0.0])) - f0) / h, (f(z + np.array([0.0, h])) - f0) / h]
         )
 
-    def polish(z0: tuple[float, float]):
+    def newton(z0: tuple[float, float]) -> tuple[np.ndarray, float, float] | None:
+        """Newton's method, the Jacobian kept while the residual falls tenfold a step
+        and each step at most 0.25 in log Q and log R; (root, the Jacobian's
+        determinant and squared norm) once the scaled residual is below 1e-7 or the
+        step below 1e-10, else None."""
+        z = np.asarray(z0, dtype=float)
+        F, J, last = f(z), None, math.inf
+        for _ in range(10):
+            size = float(np.max(np.abs(F)))
+            if size >= 1e3:
+                return None  # rebounds or leaves the table: the hybrid method decides
+            if size < 1e-7 and J is not None:
+                return z, float(np.linalg.det(J)), float(np.sum(J**2))
+            if J is None or size > 0.1 * last:
+                J = jac(z)
+            last = size
+            try:
+                dz = np.linalg.solve(J, -F)
+            except np.linalg.LinAlgError:
+                return None
+            step = float(np.max(np.abs(dz)))
+            if not math.isfinite(step):
+                return None
+            z = z + dz * min(1.0, 0.25 / step) if step > 0 else z
+            F = f(z)
+            if step < 1e-10:
+                return z, float(np.linalg.det(J)), float(np.sum(J**2))
+        return None
+
+    def hybr(z0: tuple[float, float]) -> tuple[np.ndarray, float, float]:
+        """MINPACK's hybrid method; (its end point, the determinant and squared norm of
+        its final Jacobian, from its QR factors)."""
+        from scipy.optimize import root  # only here: its import is slow for a cold start
+
         r = root(
             f,
             np.asarray(z0, dtype=float),
@@ -70,21 +103,29 @@ def _hybr(bag: _Bag, p: _Plane, N_t: float, s_t: float):
             method="hybr",
             options={"xtol": 1e-9, "factor": 0.5, "maxfev": 25},
         )
-        lq, lr = float(r.x[0]), float(r.x[1])
-        if not _inside(p, lq, lr):
-            return None
-        s = memo[(lq, lr)][1] if (lq, lr) in memo else bag.solve(lq, lr)
-        exact = _one_stroke(s) and abs(s.N - N_t) <= 1e-6 * max(1.0, abs(N_t))
-        if not (exact and abs(s.sigma - s_t) <= 1e-6):
-            return None
-        # the side of the contour from the final Jacobian's determinant (QR of the
-        # hybrid method's): sigma rises along the contour where det < 0; kept only
-        # where it is well away from 0 (else finite differences decide)
         r11, r12, r22 = r.r
-        det = float(np.linalg.det(r.fjac)) * r11 * r22
-        if abs(det) > 0.05 * (r11**2 + r12**2 + r22**2):
-            polish.rising[(lq, lr)] = bool(det < 0)
-        return (lq, lr, s)
+        return r.x, float(np.linalg.det(r.fjac)) * r11 * r22, r11**2 + r12**2 + r22**2
+
+    def polish(z0: tuple[float, float]):
+        for method in (newton, hybr):
+            end = method(z0)
+            if end is None:
+                continue
+            lq, lr = float(end[0][0]), float(end[0][1])
+            if not _inside(p, lq, lr):
+                continue
+            s = memo[(lq, lr)][1] if (lq, lr) in memo else bag.solve(lq, lr)
+            exact = _one_stroke(s) and abs(s.N - N_t) <= 1e-6 * max(1.0, abs(N_t))
+            if not (exact and abs(s.sigma - s_t) <= 1e-6):
+                continue
+            # the side of the contour from the Jacobian's determinant: sigma rises
+            # along the contour where det < 0; kept only where it is well away from 0
+            # (else finite differences decide)
+            _, det, size = end
+            if abs(det) > 0.05 * size:
+                polish.rising[(lq, lr)] = bool(det < 0)
+            return (lq, lr, s)
+        return None
 
     polish.rising = {}  # (lq, lr) -> sigma rises along the contour there
     return polish
@@ -139,6 +180,8 @@ def _patch_stretches(bag: _Bag, p: _Plane, N_b: float, s_t: float, found: _Found
 
             fa, fb = f(p.lr[j]), f(p.lr[j + 1])
             if np.isfinite(fa) and np.isfinite(fb) and fa * fb <= 0:
+                from scipy.optimize import brentq  # on use: a slow import for a cold start
+
                 x = brentq(f, p.lr[j], p.lr[j + 1], xtol=1e-10)
                 s = bag.solve(lq_hi, x)
                 if _meets(s, N_b, s_t):
@@ -155,6 +198,8 @@ def _row_root(bag: _Bag, lr: float, lq_a: float, lq_b: float, N_b: float, s_t: f
     fa, fb = f(lq_a), f(lq_b)
     if not (np.isfinite(fa) and np.isfinite(fb)) or fa * fb > 0:
         return None
+    from scipy.optimize import brentq  # on use: a slow import for a cold start
+
     x = brentq(f, lq_a, lq_b, xtol=1e-10)
     s = bag.solve(x, lr)
     return (x, s) if _meets(s, N_b, s_t) else None
@@ -197,6 +242,8 @@ def _extreme(contour: _Contour, run: _Run, g, pts, i: int, sign: float) -> tuple
         def obj(lr: float) -> float:
             v = contour.value(run, g, lr)
             return math.inf if not np.isfinite(v) else sign * v
+
+        from scipy.optimize import minimize_scalar  # on use: a slow import for a cold start
 
         res = minimize_scalar(obj, bounds=(lo, hi), method="bounded", options={"xatol": 1e-5})
         if np.isfinite(res.fun) and sign * res.fun < sign * best[1]:

@@ -6,7 +6,6 @@ import math
 from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.optimize import brentq, minimize_scalar
 
 from .contour import _Contour, _Found, _inside
 from .plane import _Bag, _Run
@@ -204,6 +203,8 @@ def _brackets_in(
             raise _Crossed(lr)
         return 1.0 if not np.isfinite(v) else sign * v
 
+    from scipy.optimize import minimize_scalar  # on use: a slow import for a cold start
+
     try:
         minimize_scalar(obj, bounds=(xs[0], xs[1]), method="bounded", options={"xatol": 1e-4})
     except _Crossed as hit:
@@ -271,6 +272,8 @@ def _along(contour: _Contour, run: _Run, g, lr_a: float, lr_b: float):
         ga = G(lr_a)
     if not (np.isfinite(ga) and np.isfinite(gb)) or ga * gb > 0:
         return None
+    from scipy.optimize import brentq  # on use: a slow import for a cold start
+
     x = lr_a if ga == 0 else lr_b if gb == 0 else brentq(G, lr_a, lr_b, xtol=1e-10)
     c = contour.at(x, float(np.interp(x, run.lr, run.lq)))
     return None if c is None else (c[0], x, c[1])
