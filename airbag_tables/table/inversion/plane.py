@@ -77,11 +77,11 @@ def _plane(tables: Tables, S: float, k: float, burst_psi: float) -> _Plane:
     # just inside the bounce line: Q_b itself can round to its far side in the lookup
     xi[0] = 1e-9
     q_lo, q_hi = tables.range("Q")
-    qb = tables.bounce_line(R, S, k, burst_psi)
+    qb = _table_only(tables, np.full(R.shape, q_hi), R, S, k, burst_psi, bounce_line=True)
     lands = np.isfinite(qb)
     qb = np.where(lands, np.clip(qb, q_lo, q_hi), q_hi)
     Q = np.clip(qb[:, None] * (q_hi / qb[:, None]) ** xi[None, :], q_lo, q_hi)
-    look = tables.lookup(Q, R[:, None], S, k, burst_psi, refine=False)
+    look = _table_only(tables, Q, np.broadcast_to(R[:, None], Q.shape), S, k, burst_psi)
     keep = lands[:, None] & look.valid
 
     def masked(a: np.ndarray) -> np.ndarray:
@@ -101,7 +101,39 @@ def _plane(tables: Tables, S: float, k: float, burst_psi: float) -> _Plane:
 
 
 def _lookup(tables: Tables, S: float, k: float, burst_psi: float, lq, lr) -> Any:
-    return tables.lookup(np.exp(lq), np.exp(lr), S, k, burst_psi, refine=False)
+    return _table_only(tables, np.exp(lq), np.exp(lr), S, k, burst_psi)
+
+
+def _table_only(
+    tables: Tables,
+    Q: np.ndarray,
+    R: np.ndarray,
+    S: float,
+    k: float,
+    burst_psi: float,
+    bounce_line: bool = False,
+) -> Any:
+    """``tables.lookup(Q, R, S, k, burst_psi, refine=False)`` (or, with ``bounce_line``,
+    ``tables.bounce_line(R, S, k, burst_psi)``, ``Q`` then the table's largest) for
+    points of one plane already inside the table: the same numbers, without the
+    argument checks, whose fixed cost is most of a plane's few hundred points."""
+    from ..coords import LOOKUP_VARS, axis_coordinate
+    from ..grid import AXES
+    from ..lookup import Lookup
+
+    U = np.empty((Q.size, len(AXES)))
+    for j, (name, x) in enumerate(zip(AXES, (Q.ravel(), R.ravel(), S, k, burst_psi), strict=True)):
+        lo, hi = tables.range(name)
+        U[:, j] = axis_coordinate(tables.grid, name, x if bounce_line else np.clip(x, lo, hi))
+    if bounce_line:
+        log_qb = np.empty(Q.size)
+        tables._interpolate(U, parallel=False, log_qb=log_qb)
+        return np.exp(log_qb).reshape(Q.shape)
+    out, source = tables._interpolate(U, parallel=False)
+    return Lookup(
+        *(out[:, j].reshape(Q.shape) for j in range(len(LOOKUP_VARS))),
+        source=source.reshape(Q.shape),
+    )
 
 
 _IN, _LEFT, _RIGHT, _NONE = 0, 1, 2, 3
