@@ -18,6 +18,10 @@ if TYPE_CHECKING:
     from ..lookup import Tables
 
 
+class _Rebounds(Exception):
+    """Raised by the secant method's function at an orifice that rebounds."""
+
+
 class _Contour:
     """Points of the contour ``N = N_c`` (or ``T1 = N_c`` with ``name="T1"``) by direct
     solves, along bag height.
@@ -41,11 +45,34 @@ class _Contour:
         self.cache: dict[float, tuple[float, Solution] | None] = {}
 
     def _f(self, lq: float, lr: float, memo: dict) -> float:
-        s = self.bag.solve(lq, lr)
-        memo[lq] = s
+        s = memo.get(lq)
+        if s is None:
+            s = memo[lq] = self.bag.solve(lq, lr)
         if not _one_stroke(s):
             return 1e3  # rebounds (or never lands): a smaller orifice than the contour's
         return getattr(s, self.name) - self.N_c
+
+    def _f_landed(self, lq: float, lr: float, memo: dict) -> float:
+        """:meth:`_f` for the secant method, which stops at an orifice that does not
+        land in one stroke (its value there is a flag, not a slope to follow)."""
+        v = self._f(lq, lr, memo)
+        if not _one_stroke(memo[lq]):
+            raise _Rebounds
+        return v
+
+    def _bracket(self, memo: dict, lo_lim: float, hi_lim: float) -> tuple[float, float] | None:
+        """The tightest bracket of the contour among the orifices solved so far at this
+        height: the largest with ``_f >= 0`` (or rebounding) below the smallest with
+        ``_f < 0``; None without one on each side."""
+        below, above = [], []
+        for lq, s in memo.items():
+            if not lo_lim <= lq <= hi_lim:
+                continue
+            v = getattr(s, self.name) - self.N_c if _one_stroke(s) else 1e3
+            (below if v >= 0 else above).append(lq)
+        if below and above and max(below) < min(above):
+            return max(below), min(above)
+        return None
 
     def _guess(self, lr: float, lq0: float) -> tuple[float, float]:
         """A guess of the contour's orifice at ``lr`` and a bracket half-width: from the
@@ -69,25 +96,31 @@ class _Contour:
         lq0, w = self._guess(lr, lq0)
         lq0 = min(max(lq0, lo_lim), hi_lim)
         # the secant method from the guess: a few solves where N is smooth there
-        with warnings.catch_warnings():  # a flat step (the floor, a rebound) just fails
+        with warnings.catch_warnings():  # a flat step (the floor) just fails
             warnings.simplefilter("ignore", RuntimeWarning)
-            sec = root_scalar(
-                self._f,
-                args=(lr, memo),
-                method="secant",
-                x0=lq0,
-                x1=lq0 + 0.3 * w,
-                xtol=1e-10,
-                maxiter=6,
-            )
-        if sec.converged and lo_lim <= sec.root <= hi_lim:
+            try:
+                sec = root_scalar(
+                    self._f_landed,
+                    args=(lr, memo),
+                    method="secant",
+                    x0=lq0,
+                    x1=lq0 + 0.3 * w,
+                    xtol=1e-10,
+                    maxiter=6,
+                )
+            except _Rebounds:
+                sec = None
+        if sec is not None and sec.converged and lo_lim <= sec.root <= hi_lim:
             s = memo.get(sec.root) or self.bag.solve(sec.root, lr)
             if _one_stroke(s) and abs(getattr(s, self.name) - self.N_c) <= 1e-7 * max(
                 1.0, abs(self.N_c)
             ):
                 self.cache[lr] = (sec.root, s)
                 return self.cache[lr]
-        lo, hi = max(lq0 - w, lo_lim), min(lq0 + w, hi_lim)
+        # bracketing from the secant's solves where they straddle the contour, else
+        # from the guess outward
+        known = self._bracket(memo, lo_lim, hi_lim)
+        lo, hi = known or (max(lq0 - w, lo_lim), min(lq0 + w, hi_lim))
         f_lo, f_hi = self._f(lo, lr, memo), self._f(hi, lr, memo)
         while f_lo < 0 and lo > lo_lim:
             hi, f_hi = lo, f_lo
