@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import warnings
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -16,6 +15,31 @@ from .results import _EDGE_XTOL, N_TOL, SIGMA_TOL, Branch, Candidate
 
 if TYPE_CHECKING:
     from ..lookup import Tables
+
+
+def _secant(f, x0: float, x1: float, xtol: float = 1e-10, maxiter: int = 6) -> float | None:
+    """The root of ``f`` by the secant method from ``x0, x1``, step for step as
+    ``scipy.optimize.root_scalar(method="secant")`` takes it (``newton`` without a
+    derivative; a converged step is within ``xtol`` of the last), without its overhead
+    per step, which at a few solves per call is most of the cost; None where it does
+    not converge within ``maxiter`` steps or meets a flat step."""
+    p0, p1 = x0, x1
+    q0, q1 = f(p0), f(p1)
+    if abs(q1) < abs(q0):
+        p0, p1, q0, q1 = p1, p0, q1, q0
+    for _ in range(maxiter):
+        if q1 == q0:
+            return None
+        if abs(q1) > abs(q0):
+            p = (-q0 / q1 * p1 + p0) / (1 - q0 / q1)
+        else:
+            p = (-q1 / q0 * p0 + p1) / (1 - q1 / q0)
+        if abs(p - p1) <= xtol:
+            return p
+        p0, q0 = p1, q1
+        p1 = p
+        q1 = f(p1)
+    return None
 
 
 class _Rebounds(Exception):
@@ -89,33 +113,21 @@ class _Contour:
     def at(self, lr: float, lq0: float) -> tuple[float, Solution] | None:
         if lr in self.cache:
             return self.cache[lr]
-        from scipy.optimize import brentq, root_scalar  # on use: a slow import for a cold start
-
         lo_lim, hi_lim = self.plane.lq_range
         memo: dict[float, Solution] = {}
         lq0, w = self._guess(lr, lq0)
         lq0 = min(max(lq0, lo_lim), hi_lim)
         # the secant method from the guess: a few solves where N is smooth there
-        with warnings.catch_warnings():  # a flat step (the floor) just fails
-            warnings.simplefilter("ignore", RuntimeWarning)
-            try:
-                sec = root_scalar(
-                    self._f_landed,
-                    args=(lr, memo),
-                    method="secant",
-                    x0=lq0,
-                    x1=lq0 + 0.3 * w,
-                    xtol=1e-10,
-                    maxiter=6,
-                )
-            except _Rebounds:
-                sec = None
-        if sec is not None and sec.converged and lo_lim <= sec.root <= hi_lim:
-            s = memo.get(sec.root) or self.bag.solve(sec.root, lr)
+        try:
+            root = _secant(lambda lq: self._f_landed(lq, lr, memo), lq0, lq0 + 0.3 * w)
+        except _Rebounds:
+            root = None
+        if root is not None and lo_lim <= root <= hi_lim:
+            s = memo.get(root) or self.bag.solve(root, lr)
             if _one_stroke(s) and abs(getattr(s, self.name) - self.N_c) <= 1e-7 * max(
                 1.0, abs(self.N_c)
             ):
-                self.cache[lr] = (sec.root, s)
+                self.cache[lr] = (root, s)
                 return self.cache[lr]
         # bracketing from the secant's solves where they straddle the contour, else
         # from the guess outward
@@ -143,6 +155,8 @@ class _Contour:
                 lo, f_lo = mid, f_mid
         result = None
         if f_lo >= 0 >= f_hi and _one_stroke(memo[lo]):
+            from scipy.optimize import brentq  # on use: a slow import for a cold start
+
             x = (
                 lo
                 if f_lo == 0

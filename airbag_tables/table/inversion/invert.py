@@ -63,19 +63,19 @@ def _hybr(bag: _Bag, p: _Plane, N_t: float, s_t: float):
         )
 
     def newton(z0: tuple[float, float]) -> tuple[np.ndarray, float, float] | None:
-        """Newton's method, the Jacobian kept while the residual falls tenfold a step
-        and each step at most 0.25 in log Q and log R; (root, the Jacobian's
-        determinant and squared norm) once the scaled residual is below 1e-7 or the
-        step below 1e-10, else None."""
+        """Newton's method with Broyden's updates of the Jacobian between steps (taken
+        afresh where the residual falls less than twofold), each step at most 0.25 in
+        log Q and log R; (root, the Jacobian's determinant and squared norm) once the
+        scaled residual is below 1e-7 or the step below 1e-10, else None."""
         z = np.asarray(z0, dtype=float)
         F, J, last = f(z), None, math.inf
-        for _ in range(10):
+        for _ in range(12):
             size = float(np.max(np.abs(F)))
             if size >= 1e3:
                 return None  # rebounds or leaves the table: the hybrid method decides
             if size < 1e-7 and J is not None:
                 return z, float(np.linalg.det(J)), float(np.sum(J**2))
-            if J is None or size > 0.1 * last:
+            if J is None or size > 0.5 * last:
                 J = jac(z)
             last = size
             try:
@@ -85,8 +85,12 @@ def _hybr(bag: _Bag, p: _Plane, N_t: float, s_t: float):
             step = float(np.max(np.abs(dz)))
             if not math.isfinite(step):
                 return None
-            z = z + dz * min(1.0, 0.25 / step) if step > 0 else z
-            F = f(z)
+            dz = dz * min(1.0, 0.25 / step) if step > 0 else dz
+            z_new = z + dz
+            F_new = f(z_new)
+            if step > 0:  # Broyden's update: the secant condition along the step
+                J = J + np.outer(F_new - F - J @ dz, dz) / float(dz @ dz)
+            z, F = z_new, F_new
             if step < 1e-10:
                 return z, float(np.linalg.det(J)), float(np.sum(J**2))
         return None
