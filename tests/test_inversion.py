@@ -455,3 +455,54 @@ def test_cli_export_design_tables(tmp_path, capsys) -> None:
     assert "design tables: 9 targets at S = 10" in text
     header = (out / "design_S10_R.csv").read_text().splitlines()[1]
     assert header == "N [g] \\ sigma [-],0.1,0.3,0.5"
+
+
+def test_contour_secant_takes_scipys_steps() -> None:
+    # the contour's secant method is scipy's (root_scalar, method="secant") written
+    # out without its per-step overhead: the same root to the last bit where scipy's
+    # converges, and no root where it does not (too few steps, or a flat step)
+    import warnings
+
+    from scipy.optimize import root_scalar
+
+    from airbag_tables.table.inversion.contour import _secant
+
+    cases = [
+        (lambda x: math.exp(x) - 2.0, 0.6, 0.63, 6),
+        (lambda x: x**3 - x - 1.0, 1.0, 1.3, 6),
+        (lambda x: math.atan(x - 0.7), 0.5, 0.55, 8),
+        (lambda x: math.exp(x) - 2.0, 0.1, 0.13, 6),  # too far for 6 steps
+        (lambda x: x**3 - x - 1.0, 10.0, 10.5, 3),
+        (lambda x: 1.0 if x < 0.5 else -1.0, 0.1, 0.2, 6),  # flat
+    ]
+    converged = 0
+    for f, x0, x1, maxiter in cases:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            r = root_scalar(f, method="secant", x0=x0, x1=x1, xtol=1e-10, maxiter=maxiter)
+        ours = _secant(f, x0, x1, xtol=1e-10, maxiter=maxiter)
+        assert ours == (r.root if r.converged else None)
+        converged += r.converged
+    assert converged == 3
+
+
+def test_a_usual_invert_needs_no_scipy_optimize() -> None:
+    # a cold `airbag invert` pays for every import: the usual target (one crossing,
+    # Newton's method converging) loads scipy.optimize (0.15-0.3 s) not at all
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    code = (
+        "import sys\n"
+        "from airbag_tables import open_tables, solve\n"
+        "inv = open_tables().invert(13.3, 6.0, 0.3)\n"
+        "s = solve(inv.Q, inv.R, 13.3)\n"
+        "print(abs(s.N - 6.0) <= 0.01 and abs(s.sigma - 0.3) <= 0.001)\n"
+        "print('scipy.optimize' in sys.modules)\n"
+    )
+    root = Path(__file__).resolve().parents[1]  # this checkout's package, not an install
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=root
+    ).stdout
+    assert out.split() == ["True", "False"]
