@@ -18,9 +18,13 @@ direct (Q, R) scan where it rises), so the contour ``N = N_t`` is one orifice
 The table traces the contour first: ``Tables.lookup(..., refine=False)`` on each of
 the table's R nodes, along the landed-side coordinate ``xi`` from
 ``Tables.bounce_line`` (cached per plane), and one more lookup at each row's
-crossing. Where the target is crossed between two rows, MINPACK's hybrid method
-(``scipy.optimize.root``) on direct solves in (log Q, log R) converges from there;
-where it does not, ``scipy.optimize.brentq`` along the direct contour takes over.
+crossing (the table-only values, without the lookup's argument checks). Where the
+target is crossed between two rows, Newton's method with Broyden's updates on direct
+solves in (log Q, log R) converges from there (six or seven solves), MINPACK's hybrid
+method (``scipy.optimize.root``) where Newton's does not; where neither does,
+``scipy.optimize.brentq`` along the direct contour takes over. scipy.optimize is
+imported only when one of its methods is first needed: a usual target needs none of
+them, and the import costs a cold command 0.15-0.3 s.
 
 Near the bounce line sigma has sharp minima along the contour (close to where the
 load's slowest point leaves the ground), narrower than the table's rows, so two

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 from typing import TYPE_CHECKING, Any
@@ -27,6 +28,41 @@ from .roots import _along, _last_on, _roots
 
 if TYPE_CHECKING:
     from ..lookup import Tables
+
+
+def _newton(f, jac, z0: tuple[float, float]) -> tuple[np.ndarray, float, float] | None:
+    """A root of ``f`` (a scaled residual in (log Q, log R)) by Newton's method from
+    ``z0``, with Broyden's updates of the Jacobian between steps (``jac`` afresh where
+    the residual falls less than twofold), each step at most 0.25 in log Q and log R;
+    (root, the Jacobian's determinant and squared norm) once the residual is below
+    1e-7 or the step below 1e-10, else None."""
+    z = np.asarray(z0, dtype=float)
+    F, J, last = f(z), None, math.inf
+    for _ in range(12):
+        size = float(np.max(np.abs(F)))
+        if size >= 1e3:
+            return None  # rebounds or leaves the table: the hybrid method decides
+        if size < 1e-7 and J is not None:
+            return z, float(np.linalg.det(J)), float(np.sum(J**2))
+        if J is None or size > 0.5 * last:
+            J = jac(z)
+        last = size
+        try:
+            dz = np.linalg.solve(J, -F)
+        except np.linalg.LinAlgError:
+            return None
+        step = float(np.max(np.abs(dz)))
+        if not math.isfinite(step):
+            return None
+        dz = dz * min(1.0, 0.25 / step) if step > 0 else dz
+        z_new = z + dz
+        F_new = f(z_new)
+        if step > 0:  # Broyden's update: the secant condition along the step
+            J = J + np.outer(F_new - F - J @ dz, dz) / float(dz @ dz)
+        z, F = z_new, F_new
+        if step < 1e-10:
+            return z, float(np.linalg.det(J)), float(np.sum(J**2))
+    return None
 
 
 def _hybr(bag: _Bag, p: _Plane, N_t: float, s_t: float):
@@ -62,39 +98,6 @@ def _hybr(bag: _Bag, p: _Plane, N_t: float, s_t: float):
             [(f(z + np.array([h, 0.0])) - f0) / h, (f(z + np.array([0.0, h])) - f0) / h]
         )
 
-    def newton(z0: tuple[float, float]) -> tuple[np.ndarray, float, float] | None:
-        """Newton's method with Broyden's updates of the Jacobian between steps (taken
-        afresh where the residual falls less than twofold), each step at most 0.25 in
-        log Q and log R; (root, the Jacobian's determinant and squared norm) once the
-        scaled residual is below 1e-7 or the step below 1e-10, else None."""
-        z = np.asarray(z0, dtype=float)
-        F, J, last = f(z), None, math.inf
-        for _ in range(12):
-            size = float(np.max(np.abs(F)))
-            if size >= 1e3:
-                return None  # rebounds or leaves the table: the hybrid method decides
-            if size < 1e-7 and J is not None:
-                return z, float(np.linalg.det(J)), float(np.sum(J**2))
-            if J is None or size > 0.5 * last:
-                J = jac(z)
-            last = size
-            try:
-                dz = np.linalg.solve(J, -F)
-            except np.linalg.LinAlgError:
-                return None
-            step = float(np.max(np.abs(dz)))
-            if not math.isfinite(step):
-                return None
-            dz = dz * min(1.0, 0.25 / step) if step > 0 else dz
-            z_new = z + dz
-            F_new = f(z_new)
-            if step > 0:  # Broyden's update: the secant condition along the step
-                J = J + np.outer(F_new - F - J @ dz, dz) / float(dz @ dz)
-            z, F = z_new, F_new
-            if step < 1e-10:
-                return z, float(np.linalg.det(J)), float(np.sum(J**2))
-        return None
-
     def hybr(z0: tuple[float, float]) -> tuple[np.ndarray, float, float]:
         """MINPACK's hybrid method; (its end point, the determinant and squared norm of
         its final Jacobian, from its QR factors)."""
@@ -111,7 +114,7 @@ def _hybr(bag: _Bag, p: _Plane, N_t: float, s_t: float):
         return r.x, float(np.linalg.det(r.fjac)) * r11 * r22, r11**2 + r12**2 + r22**2
 
     def polish(z0: tuple[float, float]):
-        for method in (newton, hybr):
+        for method in (functools.partial(_newton, f, jac), hybr):
             end = method(z0)
             if end is None:
                 continue
