@@ -219,9 +219,12 @@ class _Margin:
         qb = None if qa is None else self._lower_T1(lr, lq0, qa)
         if qa is not None and qb is not None:
             q0 = max(qa, qb)
-            if not math.isfinite(q0):
-                q0 = self._landed_edge(lr, lq0)
-            out = None if q0 is None else self._least_sigma(lr, q0)
+            if math.isfinite(q0):  # a contour's point, solved there already
+                known = (c for c in (self.cN.cache.get(lr), self.cT.cache.get(lr)) if c)
+                edge = (q0, next((c[1] for c in known if c[0] == q0), None))
+            else:
+                edge = self._landed_edge(lr)
+            out = None if edge is None else self._least_sigma(lr, *edge)
         self.cache[lr] = out
         return out
 
@@ -236,23 +239,29 @@ class _Margin:
             return qa
         return self._lower(self.cT, lr, lq0)
 
-    def _landed_edge(self, lr: float, lq0: float) -> float | None:
-        """The smallest orifice that lands in one stroke at this height (bisection)."""
+    def _landed_edge(self, lr: float) -> tuple[float, Solution] | None:
+        """The smallest orifice that lands in one stroke at this height (bisection),
+        with its solve."""
         lo, hi = self.p.lq_range
-        if not _one_stroke(self.bag.solve(hi, lr)):
+        s_hi = self.bag.solve(hi, lr)
+        if not _one_stroke(s_hi):
             return None
-        if _one_stroke(self.bag.solve(lo, lr)):
-            return lo
+        s_lo = self.bag.solve(lo, lr)
+        if _one_stroke(s_lo):
+            return lo, s_lo
         while hi - lo > 1e-7:
             mid = 0.5 * (lo + hi)
-            if _one_stroke(self.bag.solve(mid, lr)):
-                hi = mid
+            s_mid = self.bag.solve(mid, lr)
+            if _one_stroke(s_mid):
+                hi, s_hi = mid, s_mid
             else:
                 lo = mid
-        return hi
+        return hi, s_hi
 
-    def _least_sigma(self, lr: float, q0: float) -> tuple[float, float, Solution] | None:
-        s0 = self.bag.solve(q0, lr)
+    def _least_sigma(
+        self, lr: float, q0: float, s0: Solution | None = None
+    ) -> tuple[float, float, Solution] | None:
+        s0 = self.bag.solve(q0, lr) if s0 is None else s0
         if not _one_stroke(s0):
             return None
         q_hi = self.p.lq_range[1]
