@@ -76,16 +76,15 @@ def _hybr(bag: _Bag, p: _Plane, N_t: float, s_t: float):
     h = 1e-5
     memo: dict[tuple[float, float], tuple[np.ndarray, Solution]] = {}
     box = (p.lq_range[0] - 1.0, p.lq_range[1] + 1.0, p.lr_range[0] - 1.0, p.lr_range[1] + 1.0)
-    far = np.array([1e3, 1e3])
 
     def f(z: np.ndarray) -> np.ndarray:
         key = (float(z[0]), float(z[1]))
         if not (box[0] <= key[0] <= box[1] and box[2] <= key[1] <= box[3]):
-            return far  # far outside the table (or NaN): no solve
+            return np.array([1e3, 1e3])  # far outside the table (or NaN): no solve
         if key not in memo:
             s = bag.solve(*key)
             memo[key] = (
-                far
+                np.array([1e3, 1e3])
                 if not _one_stroke(s)
                 else np.array([(s.N - N_t) / N_TOL, (s.sigma - s_t) / SIGMA_TOL]),
                 s,
