@@ -457,15 +457,15 @@ def test_cli_export_design_tables(tmp_path, capsys) -> None:
     assert header == "N [g] \\ sigma [-],0.1,0.3,0.5"
 
 
-def test_contour_secant_takes_scipys_steps() -> None:
-    # the contour's secant method is scipy's (root_scalar, method="secant") written
-    # out without its per-step overhead: the same root to the last bit where scipy's
-    # converges, and no root where it does not (too few steps, or a flat step)
+def test_secant_takes_scipys_steps() -> None:
+    # the inversions' secant method is scipy's (root_scalar, method="secant") written
+    # out without its import and per-step overhead: the same root to the last bit where
+    # scipy's converges, and no root where it does not (too few steps, or a flat step)
     import warnings
 
     from scipy.optimize import root_scalar
 
-    from airbag_tables.table.inversion.contour import _secant
+    from airbag_tables.table.inversion.scalar import _secant
 
     cases = [
         (lambda x: math.exp(x) - 2.0, 0.6, 0.63, 6),
@@ -506,3 +506,43 @@ def test_a_usual_invert_needs_no_scipy_optimize() -> None:
         [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=root
     ).stdout
     assert out.split() == ["True", "False"]
+
+
+def test_brentq_takes_scipys_steps() -> None:
+    # the inversions' Brent's method is scipy's brentq written out without its import:
+    # the same root to the last bit, over smooth, flat-ended, kinked and noisy
+    # functions, and the same errors
+    from scipy.optimize import brentq
+
+    from airbag_tables.table.inversion.scalar import _brentq
+
+    def outcome(method, f, a: float, b: float, xtol: float) -> float | str:
+        try:
+            return method(f, a, b, xtol=xtol)
+        except (ValueError, RuntimeError) as exc:  # the same error, where scipy's fails
+            return type(exc).__name__
+
+    rng = np.random.default_rng(7)
+    compared = 0
+    funcs = [
+        lambda x: math.exp(x) - 2.0,
+        lambda x: x**3 - x - 1.0,
+        lambda x: math.atan(40.0 * (x - 0.3)),
+        lambda x: abs(x - 0.2) ** 0.5 * math.copysign(1.0, x - 0.2),
+        lambda x: math.tanh(x - 0.5) ** 3,
+        lambda x: (x - 0.1) * (1.0 + 1e-9 * math.sin(1e6 * x)),
+    ]
+    for f in funcs:
+        for _ in range(20):
+            a, b = sorted(rng.uniform(-3.0, 3.0, 2))
+            if f(a) * f(b) > 0:
+                continue
+            for xtol in (1e-8, 1e-10, 2e-12):
+                assert outcome(_brentq, f, a, b, xtol) == outcome(brentq, f, a, b, xtol)
+                compared += 1
+    assert compared >= 150
+    for bad in ((lambda x: x * x + 1.0, -1.0, 1.0), (lambda x: math.nan, 0.0, 1.0)):
+        with pytest.raises(ValueError, match=r"signs|NaN"):
+            _brentq(*bad)
+        with pytest.raises(ValueError, match=r"signs|NaN"):
+            brentq(*bad)

@@ -21,10 +21,11 @@ the table's R nodes, along the landed-side coordinate ``xi`` from
 crossing (the table-only values, without the lookup's argument checks). Where the
 target is crossed between two rows, Newton's method with Broyden's updates on direct
 solves in (log Q, log R) converges from there (six or seven solves), MINPACK's hybrid
-method (``scipy.optimize.root``) where Newton's does not; where neither does,
-``scipy.optimize.brentq`` along the direct contour takes over. scipy.optimize is
-imported only when one of its methods is first needed: a usual target needs none of
-them, and the import costs a cold command 0.15-0.3 s.
+method (``scipy.optimize.root``) where Newton's does not; where neither does, Brent's
+method along the direct contour takes over. The roots of one variable (the secant and
+Brent's methods, :mod:`.scalar`) take scipy.optimize's steps without importing it;
+the rest of scipy.optimize is imported only where first needed: a usual target or
+design needs none of it, and the import costs a cold command 0.15-0.3 s.
 
 Near the bounce line sigma has sharp minima along the contour (close to where the
 load's slowest point leaves the ground), narrower than the table's rows, so two

@@ -12,34 +12,10 @@ from ...core.validation import check_scalar
 from ...solver import Solution
 from .plane import _Bag, _one_stroke, _Plane, _Run
 from .results import _EDGE_XTOL, N_TOL, SIGMA_TOL, Branch, Candidate
+from .scalar import _brentq, _secant
 
 if TYPE_CHECKING:
     from ..lookup import Tables
-
-
-def _secant(f, x0: float, x1: float, xtol: float = 1e-10, maxiter: int = 6) -> float | None:
-    """The root of ``f`` by the secant method from ``x0, x1``, step for step as
-    ``scipy.optimize.root_scalar(method="secant")`` takes it (``newton`` without a
-    derivative; a converged step is within ``xtol`` of the last), without its overhead
-    per step, which at a few solves per call is most of the cost; None where it does
-    not converge within ``maxiter`` steps or meets a flat step."""
-    p0, p1 = x0, x1
-    q0, q1 = f(p0), f(p1)
-    if abs(q1) < abs(q0):
-        p0, p1, q0, q1 = p1, p0, q1, q0
-    for _ in range(maxiter):
-        if q1 == q0:
-            return None
-        if abs(q1) > abs(q0):
-            p = (-q0 / q1 * p1 + p0) / (1 - q0 / q1)
-        else:
-            p = (-q1 / q0 * p0 + p1) / (1 - q1 / q0)
-        if abs(p - p1) <= xtol:
-            return p
-        p0, q0 = p1, q1
-        p1 = p
-        q1 = f(p1)
-    return None
 
 
 class _Rebounds(Exception):
@@ -155,14 +131,12 @@ class _Contour:
                 lo, f_lo = mid, f_mid
         result = None
         if f_lo >= 0 >= f_hi and _one_stroke(memo[lo]):
-            from scipy.optimize import brentq  # on use: a slow import for a cold start
-
             x = (
                 lo
                 if f_lo == 0
                 else hi
                 if f_hi == 0
-                else brentq(self._f, lo, hi, args=(lr, memo), xtol=1e-9)
+                else _brentq(lambda lq: self._f(lq, lr, memo), lo, hi, xtol=1e-9)
             )
             s = memo.get(x) or self.bag.solve(x, lr)
             if _one_stroke(s) and abs(getattr(s, self.name) - self.N_c) <= 1e-4:

@@ -25,6 +25,7 @@ from .invert import _fmt_beyond
 from .plane import _Bag, _one_stroke, _Plane, _plane, _Run, _runs
 from .results import N_TOL, SIGMA_TOL, Candidate, Unreachable, UnreachableTarget
 from .roots import _roots
+from .scalar import _brentq
 
 if TYPE_CHECKING:
     from ..lookup import Tables
@@ -336,8 +337,6 @@ def shortest_bag(
         meets the limits (the message gives the least sigma found under the N and T1
         limits).
     """
-    from scipy.optimize import brentq  # on use: a slow import for a cold start
-
     bag = _check_plane(tables, S, k, burst_psi)
     N_max = check_scalar("N_max", N_max, low=0.0, low_open=True)
     sigma_max = check_scalar("sigma_max", sigma_max, low=0.0, low_open=True)
@@ -380,7 +379,7 @@ def shortest_bag(
             lr_lo = float(p.lr[j - 1])
             below = phi(lr_lo, guess(lr_lo))
             if below is not None:  # infeasible there: brentq on phi between the rows
-                x = brentq(lambda x: _phi_value(phi, x, guess), lr_lo, lr_hit, xtol=1e-8)
+                x = _brentq(lambda x: _phi_value(phi, x, guess), lr_lo, lr_hit, xtol=1e-8)
                 for step in (0.0, 1e-8, 1e-7, 1e-6, 1e-5):  # brentq's end may be either side
                     xx = min(x + step, lr_hit)
                     got = phi(xx, guess(xx))

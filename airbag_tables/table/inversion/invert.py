@@ -25,6 +25,7 @@ from .contour import (
 from .plane import _Bag, _one_stroke, _Plane, _plane, _Run, _runs
 from .results import N_TOL, SIGMA_TOL, Inversion, Unreachable, UnreachableTarget
 from .roots import _along, _last_on, _roots
+from .scalar import _brentq
 
 if TYPE_CHECKING:
     from ..lookup import Tables
@@ -186,9 +187,7 @@ def _patch_stretches(bag: _Bag, p: _Plane, N_b: float, s_t: float, found: _Found
 
             fa, fb = f(p.lr[j]), f(p.lr[j + 1])
             if np.isfinite(fa) and np.isfinite(fb) and fa * fb <= 0:
-                from scipy.optimize import brentq  # on use: a slow import for a cold start
-
-                x = brentq(f, p.lr[j], p.lr[j + 1], xtol=1e-10)
+                x = _brentq(f, p.lr[j], p.lr[j + 1], xtol=1e-10)
                 s = bag.solve(lq_hi, x)
                 if _meets(s, N_b, s_t):
                     found.add(lq_hi, x, s, True)
@@ -204,9 +203,7 @@ def _row_root(bag: _Bag, lr: float, lq_a: float, lq_b: float, N_b: float, s_t: f
     fa, fb = f(lq_a), f(lq_b)
     if not (np.isfinite(fa) and np.isfinite(fb)) or fa * fb > 0:
         return None
-    from scipy.optimize import brentq  # on use: a slow import for a cold start
-
-    x = brentq(f, lq_a, lq_b, xtol=1e-10)
+    x = _brentq(f, lq_a, lq_b, xtol=1e-10)
     s = bag.solve(x, lr)
     return (x, s) if _meets(s, N_b, s_t) else None
 

@@ -10,6 +10,7 @@ import numpy as np
 from .contour import _Contour, _Found, _inside
 from .plane import _Bag, _Run
 from .results import _END_TOL, _EXIT_REACH, _MARGIN
+from .scalar import _brentq
 
 if TYPE_CHECKING:
     pass
@@ -272,9 +273,7 @@ def _along(contour: _Contour, run: _Run, g, lr_a: float, lr_b: float):
         ga = G(lr_a)
     if not (np.isfinite(ga) and np.isfinite(gb)) or ga * gb > 0:
         return None
-    from scipy.optimize import brentq  # on use: a slow import for a cold start
-
-    x = lr_a if ga == 0 else lr_b if gb == 0 else brentq(G, lr_a, lr_b, xtol=1e-10)
+    x = lr_a if ga == 0 else lr_b if gb == 0 else _brentq(G, lr_a, lr_b, xtol=1e-10)
     c = contour.at(x, float(np.interp(x, run.lr, run.lq)))
     return None if c is None else (c[0], x, c[1])
 
