@@ -486,9 +486,10 @@ def test_secant_takes_scipys_steps() -> None:
     assert converged == 3
 
 
-def test_a_usual_invert_needs_no_scipy_optimize() -> None:
-    # a cold `airbag invert` pays for every import: the usual target (one crossing,
-    # Newton's method converging) loads scipy.optimize (0.15-0.3 s) not at all
+def test_a_usual_invert_and_design_need_no_scipy_optimize() -> None:
+    # a cold `airbag invert` or `airbag design` pays for every import: the usual target
+    # (one crossing, Newton's method converging) and the usual design (shortest bags by
+    # Brent's method between rows) load scipy.optimize (0.15-0.3 s) not at all
     import subprocess
     import sys
     from pathlib import Path
@@ -500,12 +501,15 @@ def test_a_usual_invert_needs_no_scipy_optimize() -> None:
         "s = solve(inv.Q, inv.R, 13.3)\n"
         "print(abs(s.N - 6.0) <= 0.01 and abs(s.sigma - 0.3) <= 0.001)\n"
         "print('scipy.optimize' in sys.modules)\n"
+        "from airbag_tables import design\n"
+        "d = design('2500 lb', '4 ft', '3.5 ft', '28 ft/s', 13, '8 ft/s')\n"
+        "print(d.recommended is not None, 'scipy.optimize' in sys.modules)\n"
     )
     root = Path(__file__).resolve().parents[1]  # this checkout's package, not an install
     out = subprocess.run(
         [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=root
     ).stdout
-    assert out.split() == ["True", "False"]
+    assert out.split() == ["True", "False", "True", "False"]
 
 
 def test_brentq_takes_scipys_steps() -> None:
