@@ -5,7 +5,7 @@ and its wall time is divided by that of ``python -c "import numpy, scipy.integra
 xarray"`` measured in the same run, so machine load cancels out of the ratio. The peak
 memory (max RSS) of each process is read from ``wait4``.
 
-Run:  python benchmarks/bench_coldstart.py [--runs 5]
+Run:  python -m benchmarks.bench_coldstart [--runs 5]
 """
 
 from __future__ import annotations
@@ -15,6 +15,11 @@ import os
 import subprocess
 import sys
 import time
+from pathlib import Path
+
+#: The processes run from this checkout's root, so that ``-m airbag_tables`` and
+#: ``-c "import airbag_tables"`` import this checkout's package, not an installed one.
+ROOT = Path(__file__).resolve().parents[1]
 
 BASELINE = [sys.executable, "-c", "import numpy, scipy.integrate, xarray"]
 CLI = [sys.executable, "-m", "airbag_tables"]
@@ -61,7 +66,7 @@ TARGETS = {
 def run(cmd: list[str]) -> tuple[float, float]:
     """Wall time [s] and peak RSS [MB] of one run of ``cmd``."""
     t0 = time.perf_counter()
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=ROOT)
     _, status, usage = os.wait4(proc.pid, 0)
     wall = time.perf_counter() - t0
     proc.returncode = os.waitstatus_to_exitcode(status)
