@@ -455,3 +455,98 @@ def test_cli_export_design_tables(tmp_path, capsys) -> None:
     assert "design tables: 9 targets at S = 10" in text
     header = (out / "design_S10_R.csv").read_text().splitlines()[1]
     assert header == "N [g] \\ sigma [-],0.1,0.3,0.5"
+
+
+def test_secant_takes_scipys_steps() -> None:
+    # the inversions' secant method is scipy's (root_scalar, method="secant") written
+    # out without its import and per-step overhead: the same root to the last bit where
+    # scipy's converges, and no root where it does not (too few steps, or a flat step)
+    import warnings
+
+    from scipy.optimize import root_scalar
+
+    from airbag_tables.table.inversion.scalar import _secant
+
+    cases = [
+        (lambda x: math.exp(x) - 2.0, 0.6, 0.63, 6),
+        (lambda x: x**3 - x - 1.0, 1.0, 1.3, 6),
+        (lambda x: math.atan(x - 0.7), 0.5, 0.55, 8),
+        (lambda x: math.exp(x) - 2.0, 0.1, 0.13, 6),  # too far for 6 steps
+        (lambda x: x**3 - x - 1.0, 10.0, 10.5, 3),
+        (lambda x: 1.0 if x < 0.5 else -1.0, 0.1, 0.2, 6),  # flat
+    ]
+    converged = 0
+    for f, x0, x1, maxiter in cases:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            r = root_scalar(f, method="secant", x0=x0, x1=x1, xtol=1e-10, maxiter=maxiter)
+        ours = _secant(f, x0, x1, xtol=1e-10, maxiter=maxiter)
+        assert ours == (r.root if r.converged else None)
+        converged += r.converged
+    assert converged == 3
+
+
+def test_a_usual_invert_and_design_need_no_scipy_optimize() -> None:
+    # a cold `airbag invert` or `airbag design` pays for every import: the usual target
+    # (one crossing, Newton's method converging) and the usual design (shortest bags by
+    # Brent's method between rows) load scipy.optimize (0.15-0.3 s) not at all
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    code = (
+        "import sys\n"
+        "from airbag_tables import open_tables, solve\n"
+        "inv = open_tables().invert(13.3, 6.0, 0.3)\n"
+        "s = solve(inv.Q, inv.R, 13.3)\n"
+        "print(abs(s.N - 6.0) <= 0.01 and abs(s.sigma - 0.3) <= 0.001)\n"
+        "print('scipy.optimize' in sys.modules)\n"
+        "from airbag_tables import design\n"
+        "d = design('2500 lb', '4 ft', '3.5 ft', '28 ft/s', 13, '8 ft/s')\n"
+        "print(d.recommended is not None, 'scipy.optimize' in sys.modules)\n"
+    )
+    root = Path(__file__).resolve().parents[1]  # this checkout's package, not an install
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=root
+    ).stdout
+    assert out.split() == ["True", "False", "True", "False"]
+
+
+def test_brentq_takes_scipys_steps() -> None:
+    # the inversions' Brent's method is scipy's brentq written out without its import:
+    # the same root to the last bit, over smooth, flat-ended, kinked and noisy
+    # functions, and the same errors
+    from scipy.optimize import brentq
+
+    from airbag_tables.table.inversion.scalar import _brentq
+
+    def outcome(method, f, a: float, b: float, xtol: float) -> float | str:
+        try:
+            return method(f, a, b, xtol=xtol)
+        except (ValueError, RuntimeError) as exc:  # the same error, where scipy's fails
+            return type(exc).__name__
+
+    rng = np.random.default_rng(7)
+    compared = 0
+    funcs = [
+        lambda x: math.exp(x) - 2.0,
+        lambda x: x**3 - x - 1.0,
+        lambda x: math.atan(40.0 * (x - 0.3)),
+        lambda x: abs(x - 0.2) ** 0.5 * math.copysign(1.0, x - 0.2),
+        lambda x: math.tanh(x - 0.5) ** 3,
+        lambda x: (x - 0.1) * (1.0 + 1e-9 * math.sin(1e6 * x)),
+    ]
+    for f in funcs:
+        for _ in range(20):
+            a, b = sorted(rng.uniform(-3.0, 3.0, 2))
+            if f(a) * f(b) > 0:
+                continue
+            for xtol in (1e-8, 1e-10, 2e-12):
+                assert outcome(_brentq, f, a, b, xtol) == outcome(brentq, f, a, b, xtol)
+                compared += 1
+    assert compared >= 150
+    for bad in ((lambda x: x * x + 1.0, -1.0, 1.0), (lambda x: math.nan, 0.0, 1.0)):
+        with pytest.raises(ValueError, match=r"signs|NaN"):
+            _brentq(*bad)
+        with pytest.raises(ValueError, match=r"signs|NaN"):
+            brentq(*bad)

@@ -7,7 +7,6 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from scipy.optimize import brentq, minimize_scalar, root_scalar
 
 from ...core.limits import USEFUL
 from ...core.validation import check_scalar
@@ -26,6 +25,7 @@ from .invert import _fmt_beyond
 from .plane import _Bag, _one_stroke, _Plane, _plane, _Run, _runs
 from .results import N_TOL, SIGMA_TOL, Candidate, Unreachable, UnreachableTarget
 from .roots import _roots
+from .scalar import _brentq
 
 if TYPE_CHECKING:
     from ..lookup import Tables
@@ -138,6 +138,8 @@ def height_for(
         return lq - lq_g
 
     def polish(z0: tuple[float, float]):
+        from scipy.optimize import root_scalar  # on use: a slow import for a cold start
+
         def f(lr: float) -> float:
             if not (p.lr_range[0] - 1.0 <= lr <= p.lr_range[1] + 1.0):
                 return math.nan  # far outside the table (or NaN): no solve
@@ -215,32 +217,52 @@ class _Margin:
             return self.cache[lr]
         out = None
         qa = self._lower(self.cN, lr, lq0)
-        qb = None if qa is None else self._lower(self.cT, lr, lq0)
+        qb = None if qa is None else self._lower_T1(lr, lq0, qa)
         if qa is not None and qb is not None:
             q0 = max(qa, qb)
-            if not math.isfinite(q0):
-                q0 = self._landed_edge(lr, lq0)
-            out = None if q0 is None else self._least_sigma(lr, q0)
+            if math.isfinite(q0):  # a contour's point, solved there already
+                known = (c for c in (self.cN.cache.get(lr), self.cT.cache.get(lr)) if c)
+                edge = (q0, next((c[1] for c in known if c[0] == q0), None))
+            else:
+                edge = self._landed_edge(lr)
+            out = None if edge is None else self._least_sigma(lr, *edge)
         self.cache[lr] = out
         return out
 
-    def _landed_edge(self, lr: float, lq0: float) -> float | None:
-        """The smallest orifice that lands in one stroke at this height (bisection)."""
+    def _lower_T1(self, lr: float, lq0: float, qa: float) -> float | None:
+        """:meth:`_lower` of the T1 limit, given the N limit's orifice ``qa``: T1 falls
+        as the orifice grows, so where the N limit's bag already meets the T1 limit
+        every larger orifice does too, and ``qa`` is the answer (the T1 contour then
+        lies at smaller orifices, often far off or beyond the bounce line, and is
+        costly to trace)."""
+        at_qa = self.cN.cache.get(lr) if math.isfinite(qa) else None
+        if at_qa is not None and at_qa[1].T1 <= self.cT.N_c:
+            return qa
+        return self._lower(self.cT, lr, lq0)
+
+    def _landed_edge(self, lr: float) -> tuple[float, Solution] | None:
+        """The smallest orifice that lands in one stroke at this height (bisection),
+        with its solve."""
         lo, hi = self.p.lq_range
-        if not _one_stroke(self.bag.solve(hi, lr)):
+        s_hi = self.bag.solve(hi, lr)
+        if not _one_stroke(s_hi):
             return None
-        if _one_stroke(self.bag.solve(lo, lr)):
-            return lo
+        s_lo = self.bag.solve(lo, lr)
+        if _one_stroke(s_lo):
+            return lo, s_lo
         while hi - lo > 1e-7:
             mid = 0.5 * (lo + hi)
-            if _one_stroke(self.bag.solve(mid, lr)):
-                hi = mid
+            s_mid = self.bag.solve(mid, lr)
+            if _one_stroke(s_mid):
+                hi, s_hi = mid, s_mid
             else:
                 lo = mid
-        return hi
+        return hi, s_hi
 
-    def _least_sigma(self, lr: float, q0: float) -> tuple[float, float, Solution] | None:
-        s0 = self.bag.solve(q0, lr)
+    def _least_sigma(
+        self, lr: float, q0: float, s0: Solution | None = None
+    ) -> tuple[float, float, Solution] | None:
+        s0 = self.bag.solve(q0, lr) if s0 is None else s0
         if not _one_stroke(s0):
             return None
         q_hi = self.p.lq_range[1]
@@ -251,6 +273,8 @@ class _Margin:
             def obj(lq: float) -> float:
                 s = self.bag.solve(lq, lr)
                 return s.sigma if _one_stroke(s) else math.inf
+
+            from scipy.optimize import minimize_scalar  # on use: a slow import for a cold start
 
             res = minimize_scalar(obj, bounds=(q0, q_hi), method="bounded", options={"xatol": 1e-6})
             if np.isfinite(res.fun) and res.fun < s0.sigma:
@@ -355,7 +379,7 @@ def shortest_bag(
             lr_lo = float(p.lr[j - 1])
             below = phi(lr_lo, guess(lr_lo))
             if below is not None:  # infeasible there: brentq on phi between the rows
-                x = brentq(lambda x: _phi_value(phi, x, guess), lr_lo, lr_hit, xtol=1e-8)
+                x = _brentq(lambda x: _phi_value(phi, x, guess), lr_lo, lr_hit, xtol=1e-8)
                 for step in (0.0, 1e-8, 1e-7, 1e-6, 1e-5):  # brentq's end may be either side
                     xx = min(x + step, lr_hit)
                     got = phi(xx, guess(xx))
