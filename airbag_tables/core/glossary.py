@@ -34,7 +34,7 @@ _GLOSSARY: dict[str, tuple[str, str]] = {
     "lookup_grade": (
         "1",
         "lookup error at the landed-side cell's midpoint over the tolerance, times 10 "
-        "(254: not checked, away from the useful region; 255: the lookup fails there)",
+        "(254: not checked, outside the chart range; 255: the lookup fails there)",
     ),
     "lifted": ("1", "the bag lifts the load again after impact (1) or not (0)"),
     "status": ("1", "outcome of the integration"),

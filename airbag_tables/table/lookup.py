@@ -303,8 +303,9 @@ class Tables:
     ) -> Lookup:
         """Interpolate N, sigma, T1 and residual energy at the given bags.
 
-        Every cell of the table next to the useful region was checked at build time
-        against a direct solve at its midpoint. Points in the cells whose error there is
+        Every landed-side cell of the chart range (a corner with N in 2-26 g, the
+        useful region inside) was checked at build time against a direct solve at its
+        midpoint. Points in the cells whose error there is
         above half the lookup tolerance (:data:`.limits.LOOKUP_TOLERANCE`) are solved
         directly (``Source.SOLVED``); ``refine=False`` returns their interpolated values
         as ``Source.ROUGH`` instead.

@@ -102,7 +102,7 @@ class TableError(Exception):
 #: tolerance (:data:`.limits.LOOKUP_TOLERANCE`), times ``GRADE_SCALE``, rounded up and
 #: at most 250; or one of the two codes below.
 GRADE_SCALE: int = 10
-#: Grade of a cell away from the useful region, not checked.
+#: Grade of a cell outside the chart range (:mod:`.check`), not checked.
 GRADE_UNCHECKED: int = 254
 #: Grade of a cell where the lookup fails at the midpoint (no value, or a value where
 #: the load does not land in one stroke).
