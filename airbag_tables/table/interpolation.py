@@ -64,6 +64,15 @@ _CUBIC, _LINEAR, _ROUGH = int(Source.CUBIC), int(Source.LINEAR), int(Source.ROUG
 _INVALID, _BOUNCES = int(Source.INVALID), int(Source.BOUNCES)
 
 
+#: A coordinate within this fraction of its axis's span from a node is on that node
+#: (its stencil along the axis is the node alone). A coordinate recomputed from the
+#: bag, as the landed side's ``xi`` from Q and the bounce line, misses the node it was
+#: aimed at by rounding; on the node it reads one node along the axis instead of four
+#: (measured: the inversion's plane, at xi nodes, 1.3 -> 0.7 ms), and the values move
+#: by that rounding only.
+_ON_NODE: float = 1e-12
+
+
 #: Cells graded above this (half the tolerance) are ``Source.ROUGH``: measured over
 #: 2,000 random useful bags, this keeps the 99th percentile inside the tolerance with a
 #: margin of about a third (README, "Lookup accuracy and speed").
@@ -222,11 +231,12 @@ def _interp_range(values, ok, nodes, U, out, source, p0, p1, scratch):
                     w[ax, 0] = 1.0
                     continue
                 # on a node (k = 0, no patch, ...) the stencil is that node alone: the
-                # other weights are exactly 0, and their cells need not be usable
+                # other weights are 0 (to rounding), and their cells need not be usable
                 at = -1
-                if U[p, ax] == nd[lo[ax]]:
+                near = _ON_NODE * (nd[n - 1] - nd[0])
+                if abs(U[p, ax] - nd[lo[ax]]) <= near:
                     at = lo[ax]
-                elif U[p, ax] == nd[lo[ax] + 1]:
+                elif abs(U[p, ax] - nd[lo[ax] + 1]) <= near:
                     at = lo[ax] + 1
                 if at >= 0:
                     first[ax], cnt[ax] = at, 1
@@ -293,26 +303,41 @@ def _pipeline_range(
     o1 = np.empty((1, 1))
     s1 = np.empty(1, dtype=np.int8)
     o4 = np.empty((1, nq))
+    line_code, line_beyond, bounce_ok, line_lqb, N_burst = 0, True, False, np.nan, 0.0
     for p in range(p0, p1):
-        for j in range(5):
-            V[0, j] = U[p, j]
-        V[0, 0] = 0.0
-        V[0, 4] = 0.0
-        _interp_range(bt[0], bt[1], bt[2], V, o1, s1, 0, 1, scratch)
-        code = s1[0]
-        cap = burst_cap(math.exp(o1[0, 0]), b_max)
-        eta = eta_of(U[p, 4], cap)
-        beyond = code == _INVALID or not (eta <= 1.0 + 1e-12)  # eta > 1: never bursts
+        # the first two stages depend on the point's line (R, S, k, burst) alone: done
+        # again only where it differs from the previous point's (a chart's row, a plane)
+        new_line = p == p0
+        for j in range(1, 5):
+            new_line = new_line or U[p, j] != U[p - 1, j]
+        if new_line:
+            for j in range(5):
+                V[0, j] = U[p, j]
+            V[0, 0] = 0.0
+            V[0, 4] = 0.0
+            _interp_range(bt[0], bt[1], bt[2], V, o1, s1, 0, 1, scratch)
+            line_code = s1[0]
+            cap = burst_cap(math.exp(o1[0, 0]), b_max)
+            eta = eta_of(U[p, 4], cap)
+            line_beyond = line_code == _INVALID or not (eta <= 1.0 + 1e-12)  # never bursts
+            bounce_ok = False
+            if not line_beyond:
+                V[0, 4] = min(max(eta, 0.0), 1.0)
+                _interp_range(qb[0], qb[1], qb[2], V, o1, s1, 0, 1, scratch)
+                line_code = max(line_code, s1[0])
+                bounce_ok = s1[0] != _INVALID
+                line_lqb = o1[0, 0]
+                line_beyond = not bounce_ok
+            S = math.exp(U[p, 2]) if log_sk[0] else U[p, 2]
+            k = math.exp(U[p, 3]) if log_sk[1] else U[p, 3]
+            N_burst = retardation(burst_pressure_ratio(U[p, 4]), S, k)
+        code = line_code
+        log_qb[p] = line_lqb if bounce_ok else np.nan
+        beyond = line_beyond
         xi = 0.0
-        log_qb[p] = np.nan
         if not beyond:
-            V[0, 4] = min(max(eta, 0.0), 1.0)
-            _interp_range(qb[0], qb[1], qb[2], V, o1, s1, 0, 1, scratch)
-            code = max(code, s1[0])
-            if s1[0] != _INVALID:
-                log_qb[p] = o1[0, 0]
-            xi = xi_of(U[p, 0], o1[0, 0], log_q_max)
-            beyond = s1[0] == _INVALID or not (xi >= 0.0)  # NaN: no landing on the line
+            xi = xi_of(U[p, 0], line_lqb, log_q_max)
+            beyond = not (xi >= 0.0)  # NaN: no landing on the line
         rough = False
         if not beyond:
             V[0, 0] = min(max(xi, 0.0), 1.0)
@@ -335,9 +360,6 @@ def _pipeline_range(
                 out[p, q] = np.nan
             source[p] = _BOUNCES
         else:
-            S = math.exp(U[p, 2]) if log_sk[0] else U[p, 2]
-            k = math.exp(U[p, 3]) if log_sk[1] else U[p, 3]
-            N_burst = retardation(burst_pressure_ratio(U[p, 4]), S, k)
             from_smooth_row(o4[0], N_burst, out, p)
             source[p] = _ROUGH if rough else code
 

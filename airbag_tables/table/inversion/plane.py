@@ -8,21 +8,10 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from numba import njit
 
 from ...core.model import burst_pressure_ratio, retardation
 from ...solver import Solution, Status, solve_many
 from ...solver.api import solve_trusted
-from ..coords import burst_cap, eta_of, from_smooth_row, xi_of
-from ..interpolation import (
-    _BOUNCES,
-    _INVALID,
-    _ROUGH,
-    _interp_range,
-    _interval,
-    _scratch,
-    rough_grade,
-)
 from .results import _XI_STEP
 
 if TYPE_CHECKING:
@@ -92,7 +81,7 @@ def _plane(tables: Tables, S: float, k: float, burst_psi: float) -> _Plane:
     lands = np.isfinite(qb)
     qb = np.where(lands, np.clip(qb, q_lo, q_hi), q_hi)
     Q = np.clip(qb[:, None] * (q_hi / qb[:, None]) ** xi[None, :], q_lo, q_hi)
-    look = _on_rows(tables, Q, xi, S, k, burst_psi)
+    look = _table_only(tables, Q, np.broadcast_to(R[:, None], Q.shape), S, k, burst_psi)
     keep = lands[:, None] & look.valid
 
     def masked(a: np.ndarray) -> np.ndarray:
@@ -109,90 +98,6 @@ def _plane(tables: Tables, S: float, k: float, burst_psi: float) -> _Plane:
         lr_range=(math.log(R[0]), math.log(R[-1])),
         lookup=functools.partial(_lookup, tables, S, k, burst_psi),
     )
-
-
-def _on_rows(tables: Tables, Q: np.ndarray, xi: np.ndarray, S: float, k: float, burst_psi: float):
-    """``tables.lookup(Q, R, S, k, burst_psi, refine=False)`` at the plane's samples
-    ``Q`` (rows at the table's R nodes, aimed at the landed-side coordinates ``xi``):
-    the same stages, but where ``xi`` recomputed from ``Q`` misses its aim by rounding
-    only, the aim itself, so that a sample on an xi node reads one node along xi
-    instead of four. The values differ from the lookup's by that rounding; a sample on
-    a node is rough where either cell beside it is."""
-    from ..coords import axis_coordinate
-    from ..lookup import Lookup
-
-    st = tables.stages
-    out = np.empty((*Q.shape, 4))
-    source = np.empty(Q.shape, dtype=np.int8)
-    lS = float(axis_coordinate(tables.grid, "S", np.asarray(S)))
-    kc = float(axis_coordinate(tables.grid, "k", np.asarray(k)))
-    _rows_kernel(st.burst_threshold, st.bounce_line, st.landed, st.grade, st.b_max,
-                 st.log_q_max, st.log_sk, lS, kc, float(burst_psi), np.log(Q), xi, out,
-                 source)  # fmt: skip
-    return Lookup(out[..., 0], out[..., 1], out[..., 2], out[..., 3], source=source)
-
-
-@njit(cache=True)
-def _rows_kernel(bt, qb, land, grade, b_max, log_q_max, log_sk, lS, kc, burst, lq, xi, out,
-                 source):  # fmt: skip
-    """The lookup's three stages (:func:`..interpolation._pipeline_range`) at ``log Q``
-    ``lq`` on the table's R nodes of one plane, the landed-side coordinate snapped to
-    its aim ``xi`` where it misses it by rounding only."""
-    scratch = _scratch()
-    lo = scratch[3]
-    V = np.empty((1, 5))
-    o1 = np.empty((1, 1))
-    s1 = np.empty(1, dtype=np.int8)
-    o4 = np.empty((1, out.shape[2]))
-    row = np.empty((1, out.shape[2]))
-    S = math.exp(lS) if log_sk[0] else lS
-    k = math.exp(kc) if log_sk[1] else kc
-    N_burst = retardation(burst_pressure_ratio(burst), S, k)
-    r_nodes = land[2][1]
-    for i in range(lq.shape[0]):
-        V[0, 0] = 0.0
-        V[0, 1] = r_nodes[i]
-        V[0, 2] = lS
-        V[0, 3] = kc
-        V[0, 4] = 0.0
-        _interp_range(bt[0], bt[1], bt[2], V, o1, s1, 0, 1, scratch)
-        code = s1[0]
-        eta = eta_of(burst, burst_cap(math.exp(o1[0, 0]), b_max))
-        beyond = code == _INVALID or not (eta <= 1.0 + 1e-12)
-        log_qb = np.nan
-        if not beyond:
-            V[0, 4] = min(max(eta, 0.0), 1.0)
-            _interp_range(qb[0], qb[1], qb[2], V, o1, s1, 0, 1, scratch)
-            code = max(code, s1[0])
-            beyond = s1[0] == _INVALID
-            log_qb = o1[0, 0]
-        for j in range(lq.shape[1]):
-            x = xi_of(lq[i, j], log_qb, log_q_max)
-            if abs(x - xi[j]) <= 1e-12:
-                x = xi[j]
-            if beyond or not (x >= 0.0):
-                for q in range(out.shape[2]):
-                    out[i, j, q] = np.nan
-                source[i, j] = _BOUNCES
-                continue
-            V[0, 0] = min(x, 1.0)
-            for ax in range(5):
-                nd = land[2][ax]
-                lo[ax] = 0 if nd.shape[0] == 1 else _interval(V[0, ax], nd)
-            rough = rough_grade(grade[lo[0], lo[1], lo[2], lo[3], lo[4]])
-            if x == xi[j] and lo[0] > 0 and V[0, 0] == land[2][0][lo[0]]:
-                # on a node, between two cells: rough if either is
-                rough = rough or rough_grade(grade[lo[0] - 1, lo[1], lo[2], lo[3], lo[4]])
-            _interp_range(land[0], land[1], land[2], V, o4, s1, 0, 1, scratch)
-            if s1[0] == _INVALID:
-                for q in range(out.shape[2]):
-                    out[i, j, q] = np.nan
-                source[i, j] = _BOUNCES
-                continue
-            from_smooth_row(o4[0], N_burst, row, 0)
-            for q in range(out.shape[2]):
-                out[i, j, q] = row[0, q]
-            source[i, j] = _ROUGH if rough else max(code, s1[0])
 
 
 def _lookup(tables: Tables, S: float, k: float, burst_psi: float, lq, lr) -> Any:
