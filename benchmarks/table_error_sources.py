@@ -33,40 +33,12 @@ from pathlib import Path
 import numpy as np
 
 from airbag_tables import open_tables, solve_many
-from airbag_tables.table.coords import burst_cap, burst_of, log_q_of
+from airbag_tables.table.check import bags_at
 from airbag_tables.table.grid import AXES, DEFAULT_SPEC, Grid
-from airbag_tables.table.interpolation import Source, _stage_parallel
 from airbag_tables.table.lookup import Tables
-from tests.sampling import in_region, region_sample
+from tests.sampling import in_region, lookup_coordinates, region_sample
 
 COORDS = ("xi", "log R", "log S", "k", "eta")
-
-
-def _stage(stage: tuple, V: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    out = np.empty((len(V), stage[0].shape[-1]))
-    src = np.empty(len(V), dtype=np.int8)
-    _stage_parallel(stage[0], stage[1], *stage[2], V, out, src)
-    return out, src
-
-
-def bags_at(tables: Tables, W: np.ndarray) -> dict[str, np.ndarray]:
-    """Bags at lookup coordinates ``W`` (xi, log R, log S, k, eta), through the table's
-    own burst threshold and bounce line (Q NaN where it has no bounce line)."""
-    st = tables.stages
-    V = W.copy()
-    V[:, 0] = V[:, 4] = 0.0
-    out, _ = _stage(st.burst_threshold, V)
-    cap = burst_cap(np.exp(out[:, 0]), st.b_max)
-    V[:, 4] = W[:, 4]
-    out, src = _stage(st.bounce_line, V)
-    log_qb = np.where(src == Source.INVALID, np.nan, out[:, 0])
-    return {
-        "Q": np.exp(log_q_of(W[:, 0], log_qb, st.log_q_max)),
-        "R": np.exp(W[:, 1]),
-        "S": np.exp(W[:, 2]),
-        "k": W[:, 3],
-        "burst_psi": burst_of(W[:, 4], cap),
-    }
 
 
 def errors(tables: Tables, pts: dict[str, np.ndarray], sol) -> dict[str, np.ndarray]:
@@ -126,11 +98,8 @@ def stencil_kinds(tables: Tables, pts: dict[str, np.ndarray]) -> np.ndarray:
     floor = q_bounce <= tables.range("Q")[0] * (1 + 1e-9)
     st = tables.stages
     n = pts["Q"].size
-    V = np.stack([np.zeros(n), np.log(pts["R"]), np.log(pts["S"]), pts["k"], np.zeros(n)], -1)
-    out, _ = _stage(st.burst_threshold, V)
-    cap = burst_cap(np.exp(out[:, 0]), st.b_max)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        eta = np.clip(np.where(pts["burst_psi"] > 0, pts["burst_psi"] / cap, 0.0), 0, 1)
+    V = lookup_coordinates(tables, pts)
+    eta = np.clip(V[:, 4], 0, 1)
     coords = [V[:, 1], V[:, 2], V[:, 3], eta]
     starts = []
     for c, nd in zip(coords, st.landed[2][1:], strict=True):

@@ -257,24 +257,14 @@ def test_default_table_is_opened_once_per_file_version(tmp_path, monkeypatch) ->
 
 
 def _landed_cells(tables, pts: dict[str, np.ndarray]) -> np.ndarray:
-    """Index of the landed-side cell of each point, through the table's own burst
-    threshold and bounce line (as the lookup maps it); -1 rows where it has none."""
-    from airbag_tables.table.coords import burst_cap, eta_of, xi_of
-    from airbag_tables.table.interpolation import _stage_parallel
+    """Index of the landed-side cell of each point (as the lookup maps it); -1 rows where
+    it has none."""
+    from .sampling import lookup_coordinates
 
-    st = tables.stages
-    n = pts["Q"].size
-    V = np.stack([np.zeros(n), np.log(pts["R"]), np.log(pts["S"]), pts["k"], np.zeros(n)], -1)
-    out, src = np.empty((n, 1)), np.empty(n, dtype=np.int8)
-    _stage_parallel(st.burst_threshold[0], st.burst_threshold[1], *st.burst_threshold[2],
-                    V, out, src)  # fmt: skip
-    cap = burst_cap(np.exp(out[:, 0]), st.b_max)
-    V[:, 4] = [eta_of(b, c) for b, c in zip(pts["burst_psi"], cap, strict=True)]
-    _stage_parallel(st.bounce_line[0], st.bounce_line[1], *st.bounce_line[2], V, out, src)
-    V[:, 0] = xi_of(np.log(pts["Q"]), out[:, 0], st.log_q_max)
-    cells = np.full((n, 5), -1)
+    V = lookup_coordinates(tables, pts)
+    cells = np.full((len(V), 5), -1)
     ok = (V[:, 0] >= 0) & (V[:, 0] <= 1) & (V[:, 4] <= 1)
-    for ax, nd in enumerate(st.landed[2]):
+    for ax, nd in enumerate(tables.stages.landed[2]):
         cells[ok, ax] = np.clip(np.searchsorted(nd, V[ok, ax], side="right") - 1, 0, len(nd) - 2)
     return cells
 

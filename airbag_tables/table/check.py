@@ -68,6 +68,27 @@ def cell_midpoints(tables: Tables) -> tuple[np.ndarray, dict[str, np.ndarray]]:
         nd = nodes[ax]
         i = cells[:, ax]
         W[:, ax] = nd[i] if len(nd) == 1 else 0.5 * (nd[i] + nd[i + 1])
+    return cells, bags_at(tables, W)
+
+
+def bags_at(tables: Tables, W: np.ndarray) -> dict[str, np.ndarray]:
+    """The bags at lookup coordinates ``W``, through the table's own burst threshold
+    and bounce line, as a lookup maps them back.
+
+    Parameters
+    ----------
+    tables : Tables
+        An opened table.
+    W : ndarray, shape (m, 5)
+        ``xi``, log R, log S, k and ``eta`` (S and k as the table's axes scale them).
+
+    Returns
+    -------
+    dict of str to ndarray
+        ``Q``, ``R``, ``S``, ``k``, ``burst_psi`` [-], [psi]; Q is NaN where the table
+        has no bounce line there.
+    """
+    st = tables.stages
     m = len(W)
     out = np.empty((m, 1))
     src = np.empty(m, dtype=np.int8)
@@ -80,14 +101,13 @@ def cell_midpoints(tables: Tables) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     V[:, 4] = W[:, 4]
     _stage_parallel(qb[0], qb[1], *qb[2], V, out, src)
     log_qb = np.where(src == Source.INVALID, np.nan, out[:, 0])
-    points = {
+    return {
         "Q": np.exp(log_q_of(W[:, 0], log_qb, st.log_q_max)),
         "R": np.exp(W[:, 1]),
         "S": np.exp(W[:, 2]) if st.log_sk[0] else W[:, 2],
         "k": np.exp(W[:, 3]) if st.log_sk[1] else W[:, 3],
         "burst_psi": burst_of(W[:, 4], cap),
     }
-    return cells, points
 
 
 def grade_cells(
