@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import csv
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -10,6 +12,15 @@ import pytest
 
 HERE = Path(__file__).parent
 DATA = HERE / "data"
+
+
+def fresh_python(code: str) -> str:
+    """The standard output of ``code`` run by a fresh interpreter at the checkout's root,
+    so that it imports this checkout's package (not an install) and pays every import."""
+    return subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True,
+        cwd=HERE.parent,
+    ).stdout  # fmt: skip
 
 
 def read_table1() -> list[dict[str, float]]:

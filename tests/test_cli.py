@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import csv
 import json
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,6 +11,8 @@ import pytest
 from airbag_tables import Source, open_tables, solve
 from airbag_tables.cli import main
 from airbag_tables.table.fingerprint import fingerprint
+
+from .conftest import fresh_python
 
 
 def _json(capsys) -> dict:
@@ -271,9 +272,6 @@ def test_data_chart(tmp_path, capsys) -> None:
 
 @pytest.mark.parametrize("argv", [["--help"], ["design", "--help"], ["chart", "data", "--help"]])
 def test_help_imports_no_numpy_and_lists_the_exit_codes(argv) -> None:
-    import subprocess
-    import sys
-
     code = (
         "import sys\n"
         "from airbag_tables.cli import main\n"
@@ -284,10 +282,7 @@ def test_help_imports_no_numpy_and_lists_the_exit_codes(argv) -> None:
         "heavy = [m for m in ('numpy', 'numba', 'matplotlib') if m in sys.modules]\n"
         "print('HEAVY', heavy)\n"
     )
-    root = Path(__file__).resolve().parents[1]  # this checkout's package, not an install
-    out = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=root
-    ).stdout
+    out = fresh_python(code)
     assert "HEAVY []" in out
     assert "exit codes:" in out
     assert "  2  bad input" in out

@@ -3,14 +3,13 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
-from pathlib import Path
 
 import pytest
 
 from airbag_tables import double_orifice, relief_valve, solve
 from airbag_tables.cli import main
+
+from .conftest import fresh_python
 
 DROP1 = ["--Q", "1.38", "--R", "0.179", "--S", "22.2"]
 
@@ -91,10 +90,7 @@ def test_help_with_the_variants_imports_no_numpy(argv) -> None:
         "    pass\n"
         "print('HEAVY', [m for m in ('numpy', 'numba') if m in sys.modules])\n"
     )
-    root = Path(__file__).resolve().parents[1]
-    out = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=root
-    ).stdout
+    out = fresh_python(code)
     assert "HEAVY []" in out
     assert "--double-orifice RATIO,HEIGHT" in out
     assert "--relief-valve OPEN,FULL" in out

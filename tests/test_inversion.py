@@ -30,7 +30,7 @@ from airbag_tables.table.inversion import (
     invert,
 )
 
-from .conftest import read_table1
+from .conftest import fresh_python, read_table1
 
 #: Scans stop here: every bag a target or limit here asks for lands by T1 <= 3.
 T_SCAN = 6.0
@@ -490,10 +490,6 @@ def test_a_usual_invert_and_design_need_no_scipy_optimize() -> None:
     # a cold `airbag invert` or `airbag design` pays for every import: the usual target
     # (one crossing, Newton's method converging) and the usual design (shortest bags by
     # Brent's method between rows) load scipy.optimize (0.15-0.3 s) not at all
-    import subprocess
-    import sys
-    from pathlib import Path
-
     code = (
         "import sys\n"
         "from airbag_tables import open_tables, solve\n"
@@ -505,10 +501,7 @@ def test_a_usual_invert_and_design_need_no_scipy_optimize() -> None:
         "d = design('2500 lb', '4 ft', '3.5 ft', '28 ft/s', 13, '8 ft/s')\n"
         "print(d.recommended is not None, 'scipy.optimize' in sys.modules)\n"
     )
-    root = Path(__file__).resolve().parents[1]  # this checkout's package, not an install
-    out = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=root
-    ).stdout
+    out = fresh_python(code)
     assert out.split() == ["True", "False", "True", "False"]
 
 
