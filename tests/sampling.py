@@ -64,11 +64,6 @@ def region_sample(
     return {a: np.concatenate(v)[:n] for a, v in pts.items()}
 
 
-def useful_sample(tables, n: int, seed: int, fixed=None) -> dict[str, np.ndarray]:
-    """``n`` random points whose direct solve lies in the useful region."""
-    return region_sample(tables, n, seed, fixed, "useful")
-
-
 def lookup_coordinates(tables, pts: dict[str, np.ndarray]) -> np.ndarray:
     """The lookup's coordinates of bags ``pts``, through the table's own burst threshold
     and bounce line (as a lookup maps them; the inverse is
