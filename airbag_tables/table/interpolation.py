@@ -67,9 +67,9 @@ _INVALID, _BOUNCES = int(Source.INVALID), int(Source.BOUNCES)
 #: A coordinate within this fraction of its axis's span from a node is on that node
 #: (its stencil along the axis is the node alone). A coordinate recomputed from the
 #: bag, as the landed side's ``xi`` from Q and the bounce line, misses the node it was
-#: aimed at by rounding; on the node it reads one node along the axis instead of four
-#: (measured: the inversion's plane, at xi nodes, 1.3 -> 0.7 ms), and the values move
-#: by that rounding only.
+#: aimed at by rounding; on the node it reads one node along the axis instead of four,
+#: and the values move by that rounding only (measured on the inversion's plane, at xi
+#: nodes: 1.3 -> 0.84 ms with the per-line stages of :func:`_pipeline_range`).
 _ON_NODE: float = 1e-12
 
 
