@@ -199,3 +199,24 @@ def test_parallel_batch_equals_serial() -> None:
     assert len(set(serial.status.tolist())) > 1
     for name in ("N", "sigma", "T1", "P1", "residual_energy", "status", "bounces", "n_steps"):
         np.testing.assert_array_equal(getattr(threaded, name), getattr(serial, name))
+
+
+def test_trusted_paths_give_solve_s_numbers_exactly() -> None:
+    """The inner loops' unchecked solves (one point, a batch) against solve/solve_many,
+    to the last bit, over landings, rebounds and patches."""
+    from airbag_tables.solver.api import solve_many_trusted, solve_trusted
+
+    rng = np.random.default_rng(3)
+    Q = np.exp(rng.uniform(math.log(0.05), math.log(4.0), 40))
+    R = np.exp(rng.uniform(math.log(0.03), math.log(0.6), 40))
+    for S, k, b in ((5.0, 0.0, 0.0), (13.3, 0.2, 4.0), (2.0, 0.45, 9.0)):
+        batch, ref = solve_many_trusted(Q, R, S, k, b), solve_many(Q, R, S, k, b)
+        assert set(Status(int(c)) for c in ref.status) != {Status.LANDED}  # mixed fates
+        for name in ("N", "sigma", "T1", "P1", "residual_energy", "P_peak", "N_flow"):
+            np.testing.assert_array_equal(getattr(batch, name), getattr(ref, name))
+        for name in ("status", "bounces", "lifted", "n_steps"):
+            np.testing.assert_array_equal(getattr(batch, name), getattr(ref, name))
+        for i in range(0, 40, 7):
+            one, s = solve_trusted(Q[i], R[i], S, k, b), solve(Q[i], R[i], S, k=k, burst_psi=b)
+            assert (one.status, one.n_steps) == (s.status, s.n_steps)
+            np.testing.assert_array_equal([one.N, one.sigma, one.T1], [s.N, s.sigma, s.T1])

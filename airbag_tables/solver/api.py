@@ -320,27 +320,32 @@ def _solution(
     """The :class:`Solution` of one landing from its inputs and results."""
     landed = status.landed
     Q, R, S, k, burst_psi = point
-    return Solution(
-        Q=Q,
-        R=R,
-        S=S,
-        k=k,
-        burst_psi=burst_psi,
-        N=res["N"] if landed else np.nan,
-        sigma=res["sigma"],
-        T1=res["T1"],
-        P1=res["P1"],
-        residual_energy=res["residual_energy"],
-        bounces=res["bounces"],
-        lifted=res["lifted"],
-        T_peak=res["T_peak"] if landed else np.nan,
-        P_peak=res["P_peak"] if landed else np.nan,
-        N_flow=res["N_flow"] if landed else np.nan,
-        status=status,
-        n_steps=res["n_steps"],
-        n_fev=res["n_fev"],
-        history=history,
-    )
+    fields = {
+        "Q": Q,
+        "R": R,
+        "S": S,
+        "k": k,
+        "burst_psi": burst_psi,
+        "N": res["N"] if landed else np.nan,
+        "sigma": res["sigma"],
+        "T1": res["T1"],
+        "P1": res["P1"],
+        "residual_energy": res["residual_energy"],
+        "bounces": res["bounces"],
+        "lifted": res["lifted"],
+        "T_peak": res["T_peak"] if landed else np.nan,
+        "P_peak": res["P_peak"] if landed else np.nan,
+        "N_flow": res["N_flow"] if landed else np.nan,
+        "status": status,
+        "n_steps": res["n_steps"],
+        "n_fev": res["n_fev"],
+        "history": history,
+    }
+    # the frozen dataclass's __init__ without its 19 object.__setattr__ calls (4.8 us
+    # -> 1 us a solve: the inversions' inner loops make thousands); same instance
+    sol = object.__new__(Solution)
+    sol.__dict__.update(fields)
+    return sol
 
 
 def solve(
@@ -620,6 +625,48 @@ def solve_many(
     plain = law is LINEAR_FABRIC and kernels[1] is _integrate_batch
     kernel = _integrate_batch_parallel if parallel and plain else kernels[1]
     kernel(*inputs, *options)
+    return _solutions(arrays, out_f, out_i, shape)
+
+
+def solve_many_trusted(
+    Q: np.ndarray, R: np.ndarray, S: float, k: float, burst_psi: float
+) -> Solutions:
+    """:func:`solve_many` of the study's bag (default options) for arguments already
+    checked: 1-D float64 arrays ``Q`` and ``R`` and one (S, k, burst) for the batch.
+
+    For the package's own inner loops (the inversions' small batches of solves), as
+    :func:`solve_trusted` is for one point: it skips the checks and the broadcasting,
+    whose fixed cost is most of a batch of a few points. The numbers are
+    :func:`solve_many`'s exactly.
+
+    Parameters
+    ----------
+    Q, R : ndarray
+        Orifice and height parameters, 1-D, same length, inside their domains [-].
+    S, k : float
+        Loading parameter and linear fabric stretch [-].
+    burst_psi : float
+        Patch burst pressure, gauge, >= 0 [psi].
+
+    Returns
+    -------
+    Solutions
+    """
+    n = Q.shape[0]
+    out_f = np.empty((7, n))
+    out_i = np.empty((4, n), dtype=np.int64)
+    S_, k_, b_ = (np.full(n, float(v)) for v in (S, k, burst_psi))
+    P_burst = burst_pressure_ratio(b_)
+    # a writeable row, as solve_many's: numba compiles a read-only array apart
+    options = (RTOL, ATOL, T_MAX, MAX_STEPS, out_f, out_i, PLAIN_ROW[None, :].copy())
+    _integrate_batch(Q, R, S_, k_, P_burst, *options)
+    return _solutions({"Q": Q, "R": R, "S": S_, "k": k_, "burst_psi": b_}, out_f, out_i, (n,))
+
+
+def _solutions(
+    arrays: dict[str, np.ndarray], out_f: np.ndarray, out_i: np.ndarray, shape: tuple
+) -> Solutions:
+    """The :class:`Solutions` of a batch from its inputs and the kernel's outputs."""
     return Solutions(
         Q=arrays["Q"],
         R=arrays["R"],

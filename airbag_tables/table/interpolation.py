@@ -21,7 +21,7 @@ from numba import njit, prange
 
 from ..core.model import burst_pressure_ratio, retardation
 from ..core.threads import serialised
-from .coords import LOOKUP_VARS, burst_cap, eta_of, from_smooth_row, xi_of
+from .coords import LOOKUP_VARS, burst_cap, eta_of, from_smooth_row, log_q_of, xi_of
 from .schema import GRADE_SCALE, GRADE_UNCHECKED
 
 
@@ -285,7 +285,8 @@ def _scratch():
 
 @njit(cache=True)
 def _pipeline_range(
-    bt, qb, land, grade, skip_rough, b_max, log_q_max, log_sk, U, out, source, log_qb, p0, p1
+    bt, qb, land, grade, skip_rough, b_max, log_q_span, log_sk, span_given, U, out, source,
+    log_qb, p0, p1,
 ):  # fmt: skip
     """The three lookup stages for points ``p0:p1`` of ``U`` (log Q, log R, log S, k, burst).
 
@@ -294,7 +295,13 @@ def _pipeline_range(
     ``skip_rough``: leave points in rough cells NaN (they will be solved). Codes as
     :class:`Source`. ``log_qb`` receives log Q of the bounce line at each
     point's (R, S, k, burst) (NaN if none). ``log_sk`` says whether the S and k columns
-    of ``U`` are logarithms.
+    of ``U`` are logarithms; ``log_q_span`` holds log Q of the table's smallest and
+    largest orifices. With ``span_given`` the first column of ``U`` is not log Q but
+    the fraction, in log Q, of the way from the line's bounce line (or the table's
+    smallest Q where that is larger) to the table's largest Q: the landed-side
+    coordinate ``xi`` where the bounce line lies inside the table, so that points can
+    be placed on the nodes of xi without knowing the line beforehand (``log_qb`` then
+    gives it).
     """
     nq = out.shape[1]
     scratch = _scratch()
@@ -302,7 +309,16 @@ def _pipeline_range(
     V = np.empty((1, 5))
     o1 = np.empty((1, 1))
     s1 = np.empty(1, dtype=np.int8)
-    o4 = np.empty((1, nq))
+    # the landed stage runs once over the points that reach it, after the loop: one
+    # call instead of one a point (measured on the inversion's plane of 290 points:
+    # 275 -> 190 us, the same numbers)
+    n = p1 - p0
+    VL = np.empty((n, 5))
+    at = np.empty(n, dtype=np.int64)
+    codes = np.empty(n, dtype=np.int8)
+    rough_at = np.empty(n, dtype=np.bool_)
+    N_burst_at = np.empty(n)
+    m = 0
     line_code, line_beyond, bounce_ok, line_lqb, N_burst = 0, True, False, np.nan, 0.0
     for p in range(p0, p1):
         # the first two stages depend on the point's line (R, S, k, burst) alone: done
@@ -331,37 +347,50 @@ def _pipeline_range(
             S = math.exp(U[p, 2]) if log_sk[0] else U[p, 2]
             k = math.exp(U[p, 3]) if log_sk[1] else U[p, 3]
             N_burst = retardation(burst_pressure_ratio(U[p, 4]), S, k)
-        code = line_code
         log_qb[p] = line_lqb if bounce_ok else np.nan
         beyond = line_beyond
         xi = 0.0
         if not beyond:
-            xi = xi_of(U[p, 0], line_lqb, log_q_max)
+            if not span_given:
+                xi = xi_of(U[p, 0], line_lqb, log_q_span[1])
+            elif line_lqb < log_q_span[0]:  # the span starts at the table's smallest Q
+                log_q = log_q_of(U[p, 0], log_q_span[0], log_q_span[1])
+                xi = xi_of(log_q, line_lqb, log_q_span[1])
+            else:
+                xi = U[p, 0]
             beyond = not (xi >= 0.0)  # NaN: no landing on the line
-        rough = False
-        if not beyond:
-            V[0, 0] = min(max(xi, 0.0), 1.0)
-            # the point's cell of the landed-side table, and its checked grade
-            for ax in range(5):
-                nd = land[2][ax]
-                lo[ax] = 0 if nd.shape[0] == 1 else _interval(V[0, ax], nd)
-            g = grade[lo[0], lo[1], lo[2], lo[3], lo[4]]
-            rough = rough_grade(g)
-            if rough and skip_rough:  # to be solved directly: no need to interpolate
-                for q in range(nq):
-                    out[p, q] = np.nan
-                source[p] = _ROUGH
-                continue
-            _interp_range(land[0], land[1], land[2], V, o4, s1, 0, 1, scratch)
-            beyond = s1[0] == _INVALID
-            code = max(code, s1[0])
         if beyond:
             for q in range(nq):
                 out[p, q] = np.nan
             source[p] = _BOUNCES
+            continue
+        V[0, 0] = min(max(xi, 0.0), 1.0)
+        # the point's cell of the landed-side table, and its checked grade
+        for ax in range(5):
+            nd = land[2][ax]
+            lo[ax] = 0 if nd.shape[0] == 1 else _interval(V[0, ax], nd)
+        rough = rough_grade(grade[lo[0], lo[1], lo[2], lo[3], lo[4]])
+        if rough and skip_rough:  # to be solved directly: no need to interpolate
+            for q in range(nq):
+                out[p, q] = np.nan
+            source[p] = _ROUGH
+            continue
+        for j in range(5):
+            VL[m, j] = V[0, j]
+        at[m], codes[m], rough_at[m], N_burst_at[m] = p, line_code, rough, N_burst
+        m += 1
+    o4 = np.empty((m, nq))
+    s4 = np.empty(m, dtype=np.int8)
+    _interp_range(land[0], land[1], land[2], VL, o4, s4, 0, m, scratch)
+    for i in range(m):
+        p = at[i]
+        if s4[i] == _INVALID:
+            for q in range(nq):
+                out[p, q] = np.nan
+            source[p] = _BOUNCES
         else:
-            from_smooth_row(o4[0], N_burst, out, p)
-            source[p] = _ROUGH if rough else code
+            from_smooth_row(o4[i], N_burst_at[i], out, p)
+            source[p] = _ROUGH if rough_at[i] else max(codes[i], s4[i])
 
 
 #: Points per thread chunk of a parallel lookup; below two chunks one thread is used.
@@ -374,7 +403,7 @@ def _pipeline_parallel(
     bt_v, bt_ok, b0, b1, b2, b3, b4,
     qb_v, qb_ok, q0, q1, q2, q3, q4,
     la_v, la_ok, l0, l1, l2, l3, l4, grade, skip_rough,
-    b_max, log_q_max, log_sk, U, out, source, log_qb,
+    b_max, log_q_span, log_sk, span_given, U, out, source, log_qb,
 ):  # fmt: skip
     # arrays one by one: numba's parallel loops take no nested tuples of arrays
     n = U.shape[0]
@@ -384,7 +413,8 @@ def _pipeline_parallel(
             (bt_v, bt_ok, (b0, b1, b2, b3, b4)),
             (qb_v, qb_ok, (q0, q1, q2, q3, q4)),
             (la_v, la_ok, (l0, l1, l2, l3, l4)),
-            grade, skip_rough, b_max, log_q_max, log_sk, U, out, source, log_qb, c * _CHUNK,
+            grade, skip_rough, b_max, log_q_span, log_sk, span_given, U, out, source, log_qb,
+            c * _CHUNK,
             min(n, (c + 1) * _CHUNK),
         )  # fmt: skip
 

@@ -187,6 +187,7 @@ class Tables:
         self._b_max = self.grid.axis("burst_psi").values[-1]
         self._log_sk = np.array([self.grid.axis(a).scale == "log" for a in ("S", "k")])
         self._log_q_max = math.log(self.grid.axis("Q").values[-1])
+        self._log_q_span = np.array([math.log(self.grid.axis("Q").values[0]), self._log_q_max])
 
     @classmethod
     def from_dataset(cls, dataset: Any, path: Path) -> Tables:
@@ -387,17 +388,22 @@ class Tables:
         parallel: bool,
         log_qb: np.ndarray | None = None,
         skip_rough: bool = False,
+        span_given: bool = False,
     ) -> tuple[np.ndarray, np.ndarray]:
         """All stages at transformed points ``U`` (n, 5): log Q, log R, log S, k, burst.
 
         ``skip_rough`` leaves the points in rough cells NaN (``Source.ROUGH``), for a
-        caller that solves them.
+        caller that solves them. With ``span_given`` the first column is the fraction
+        of each line's landed span inside the table instead of log Q
+        (:func:`.interpolation._pipeline_range`; ``log_qb`` receives each point's
+        bounce line).
         """
         n = U.shape[0]
         out = np.empty((n, len(LOOKUP_VARS)))
         source = np.empty(n, dtype=np.int8)
         log_qb = np.empty(n) if log_qb is None else log_qb
-        rest = (self._b_max, self._log_q_max, self._log_sk, U, out, source, log_qb)
+        span = self._log_q_span
+        rest = (self._b_max, span, self._log_sk, span_given, U, out, source, log_qb)
         if parallel and n >= 2 * _CHUNK:
             flat = [x for v, ok, nodes in (self._bt, self._qb, self._land) for x in (v, ok, *nodes)]
             _pipeline_parallel(*flat, self._grade, skip_rough, *rest)

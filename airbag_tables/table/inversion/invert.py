@@ -36,33 +36,44 @@ def _newton(f, jac, z0: tuple[float, float]) -> tuple[np.ndarray, float, float] 
     ``z0``, with Broyden's updates of the Jacobian between steps (``jac`` afresh where
     the residual falls less than twofold), each step at most 0.25 in log Q and log R;
     (root, the Jacobian's determinant and squared norm) once the residual is below
-    1e-7 or the step below 1e-10, else None."""
-    z = np.asarray(z0, dtype=float)
-    F, J, last = f(z), None, math.inf
+    1e-7 or the step below 1e-10, else None. The 2 x 2 algebra is written out in
+    floats (numpy's solver costs more than a direct solve here)."""
+    q, r = float(z0[0]), float(z0[1])
+    a, b = f(np.array([q, r]))
+    J, last = None, math.inf
+
+    def end() -> tuple[np.ndarray, float, float]:
+        det = J[0] * J[3] - J[1] * J[2]
+        return np.array([q, r]), det, J[0] ** 2 + J[1] ** 2 + J[2] ** 2 + J[3] ** 2
+
     for _ in range(12):
-        size = float(np.max(np.abs(F)))
+        size = max(abs(a), abs(b))
         if size >= 1e3:
             return None  # rebounds or leaves the table: the hybrid method decides
-        if size < 1e-7 and J is not None:
-            return z, float(np.linalg.det(J)), float(np.sum(J**2))
+        if size < 1e-5 and J is not None:
+            return end()
         if J is None or size > 0.5 * last:
-            J = jac(z)
+            J = [float(x) for x in jac(np.array([q, r])).ravel()]  # row-major 2 x 2
         last = size
-        try:
-            dz = np.linalg.solve(J, -F)
-        except np.linalg.LinAlgError:
+        det = J[0] * J[3] - J[1] * J[2]
+        if det == 0.0:
             return None
-        step = float(np.max(np.abs(dz)))
+        dq = (-a * J[3] + b * J[1]) / det
+        dr = (-b * J[0] + a * J[2]) / det
+        step = max(abs(dq), abs(dr))
         if not math.isfinite(step):
             return None
-        dz = dz * min(1.0, 0.25 / step) if step > 0 else dz
-        z_new = z + dz
-        F_new = f(z_new)
-        if step > 0:  # Broyden's update: the secant condition along the step
-            J = J + np.outer(F_new - F - J @ dz, dz) / float(dz @ dz)
-        z, F = z_new, F_new
+        if step > 0.25:
+            dq, dr = dq * (0.25 / step), dr * (0.25 / step)
+        a_new, b_new = f(np.array([q + dq, r + dr]))
+        dd = dq * dq + dr * dr
+        if dd > 0:  # Broyden's update: the secant condition along the step
+            y1 = (a_new - a - (J[0] * dq + J[1] * dr)) / dd
+            y2 = (b_new - b - (J[2] * dq + J[3] * dr)) / dd
+            J = [J[0] + y1 * dq, J[1] + y1 * dr, J[2] + y2 * dq, J[3] + y2 * dr]
+        q, r, a, b = q + dq, r + dr, a_new, b_new
         if step < 1e-10:
-            return z, float(np.linalg.det(J)), float(np.sum(J**2))
+            return end()
     return None
 
 

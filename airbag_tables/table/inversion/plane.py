@@ -10,8 +10,10 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ...core.model import burst_pressure_ratio, retardation
-from ...solver import Solution, Status, solve_many
-from ...solver.api import solve_trusted
+from ...solver import Solution, Status
+from ...solver.api import solve_many_trusted, solve_trusted
+from ..coords import log_q_of
+from ..interpolation import Source
 from .results import _XI_STEP
 
 if TYPE_CHECKING:
@@ -28,7 +30,7 @@ class _Bag:
         return solve_trusted(math.exp(lq), math.exp(lr), self.S, self.k, self.burst_psi)
 
     def solve_many(self, lq: np.ndarray, lr: np.ndarray) -> Any:
-        return solve_many(np.exp(lq), np.exp(lr), self.S, self.k, self.burst_psi)
+        return solve_many_trusted(np.exp(lq), np.exp(lr), self.S, self.k, self.burst_psi)
 
     @property
     def N_burst(self) -> float:
@@ -55,7 +57,9 @@ class _Plane:
     checked error is above half the lookup tolerance (or interpolated linearly).
     """
 
-    lr: np.ndarray  # (m,)
+    R: np.ndarray  # (m,): the table's R nodes
+    lr: np.ndarray  # (m,): their logarithms
+    xi: np.ndarray  # (m, n): each sample's fraction of its row's span (_table_only)
     lq: np.ndarray  # (m, n)
     N: np.ndarray
     sigma: np.ndarray
@@ -63,77 +67,70 @@ class _Plane:
     rough: np.ndarray
     lq_range: tuple[float, float]
     lr_range: tuple[float, float]
-    lookup: Any  # the table-only lookup at (lq, lr) arrays on this plane
+    lookup: Any  # the table-only lookup at (xi, R) arrays on this plane: _table_only
 
 
 @functools.lru_cache(maxsize=64)
 def _plane(tables: Tables, S: float, k: float, burst_psi: float) -> _Plane:
-    from ..interpolation import Source
-
     R = tables.grid.axis("R").array
     xi = np.asarray(tables.grid.xi)[::_XI_STEP]
     if xi[-1] != 1.0:
         xi = np.append(xi, 1.0)
     # just inside the bounce line: Q_b itself can round to its far side in the lookup
     xi[0] = 1e-9
-    q_lo, q_hi = tables.range("Q")
-    qb = _table_only(tables, np.full(R.shape, q_hi), R, S, k, burst_psi, bounce_line=True)
-    lands = np.isfinite(qb)
-    qb = np.where(lands, np.clip(qb, q_lo, q_hi), q_hi)
-    Q = np.clip(qb[:, None] * (q_hi / qb[:, None]) ** xi[None, :], q_lo, q_hi)
-    look = _table_only(tables, Q, np.broadcast_to(R[:, None], Q.shape), S, k, burst_psi)
-    keep = lands[:, None] & look.valid
+    xi = np.broadcast_to(xi, (R.size, xi.size))
+    out, source, log_qb = _table_only(
+        tables, xi, np.broadcast_to(R[:, None], xi.shape), S, k, burst_psi
+    )
+    lqb = log_qb[:, 0]
+    q_lo, q_hi = (math.log(q) for q in tables.range("Q"))
+    lands = np.isfinite(lqb) & (lqb < q_hi)
+    # the row's samples run from its bounce line, or from the table's smallest Q where
+    # the bounce line is below it (interpolated between lines whose orifices all land)
+    start = np.where(lands, np.maximum(lqb, q_lo), q_hi)
+    lq = np.minimum(log_q_of(xi, start[:, None], q_hi), q_hi)
+    keep = lands[:, None] & (source < Source.INVALID)
 
     def masked(a: np.ndarray) -> np.ndarray:
         return np.where(keep, a, np.nan)
 
     return _Plane(
+        R=R,
         lr=np.log(R),
-        lq=np.log(Q),
-        N=masked(look.N),
-        sigma=masked(look.sigma),
-        T1=masked(look.T1),
-        rough=(look.source == Source.ROUGH) | (look.source == Source.LINEAR),
-        lq_range=(math.log(q_lo), math.log(q_hi)),
+        xi=xi,
+        lq=lq,
+        N=masked(out[..., 0]),
+        sigma=masked(out[..., 1]),
+        T1=masked(out[..., 2]),
+        rough=(source == Source.ROUGH) | (source == Source.LINEAR),
+        lq_range=(q_lo, q_hi),
         lr_range=(math.log(R[0]), math.log(R[-1])),
-        lookup=functools.partial(_lookup, tables, S, k, burst_psi),
+        lookup=functools.partial(_table_only, tables, S=S, k=k, burst_psi=burst_psi),
     )
-
-
-def _lookup(tables: Tables, S: float, k: float, burst_psi: float, lq, lr) -> Any:
-    return _table_only(tables, np.exp(lq), np.exp(lr), S, k, burst_psi)
 
 
 def _table_only(
-    tables: Tables,
-    Q: np.ndarray,
-    R: np.ndarray,
-    S: float,
-    k: float,
-    burst_psi: float,
-    bounce_line: bool = False,
-) -> Any:
-    """``tables.lookup(Q, R, S, k, burst_psi, refine=False)`` (or, with ``bounce_line``,
-    ``tables.bounce_line(R, S, k, burst_psi)``, ``Q`` then the table's largest) for
-    points of one plane already inside the table: the same numbers, without the
-    argument checks, whose fixed cost is most of a plane's few hundred points."""
-    from ..coords import LOOKUP_VARS, axis_coordinate
+    tables: Tables, xi: np.ndarray, R: np.ndarray, S: float, k: float, burst_psi: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``tables.lookup(Q, R, S, k, burst_psi, refine=False)`` at points of one plane
+    given not by Q but by ``xi``, the fraction (in log Q) of their row's landed span
+    inside the table: from the bounce line at their R, or the table's smallest Q where
+    that is larger (0), to the table's largest Q (1). Returns the values (shape of
+    ``xi`` by N, sigma, T1, E_res), the :class:`Source` codes and log Q of each point's
+    bounce line (NaN where its line has none): the same numbers for points inside the
+    table, without the argument checks, whose fixed cost is most of a plane's few
+    hundred points."""
+    from ..coords import axis_coordinate
     from ..grid import AXES
-    from ..lookup import Lookup
 
-    U = np.empty((Q.size, len(AXES)))
-    for j, (name, x) in enumerate(zip(AXES, (Q.ravel(), R.ravel(), S, k, burst_psi), strict=True)):
-        lo, hi = tables.range(name)
-        U[:, j] = axis_coordinate(tables.grid, name, x if bounce_line else np.clip(x, lo, hi))
-    if bounce_line:
-        log_qb = np.empty(Q.size)
-        tables._interpolate(U, parallel=False, log_qb=log_qb)
-        return np.exp(log_qb).reshape(Q.shape)
-    out, source = tables._interpolate(U, parallel=False)
-    return Lookup(
-        *(out[:, j].reshape(Q.shape) for j in range(len(LOOKUP_VARS))),
-        source=source.reshape(Q.shape),
-    )
+    U = np.empty((xi.size, len(AXES)))
+    U[:, 0] = xi.ravel()
+    U[:, 1] = axis_coordinate(tables.grid, "R", R.ravel())
+    for j, (name, x) in enumerate(zip(AXES[2:], (S, k, burst_psi), strict=True), start=2):
+        U[:, j] = axis_coordinate(tables.grid, name, x)
+    log_qb = np.empty(xi.size)
+    out, source = tables._interpolate(U, parallel=False, log_qb=log_qb, span_given=True)
+    return out.reshape(*xi.shape, -1), source.reshape(xi.shape), log_qb.reshape(xi.shape)
 
 
 _IN, _LEFT, _RIGHT, _NONE = 0, 1, 2, 3
@@ -183,23 +180,24 @@ def _runs(p: _Plane, N_c: float) -> list[_Run]:
     def at(v: np.ndarray) -> np.ndarray:
         return v[r, j0] + t * (v[r, j1] - v[r, j0])
 
-    lq_c, s_c, T_c = at(p.lq), at(p.sigma), at(p.T1)
+    lq_c, s_c, T_c, xi_c = at(p.lq), at(p.sigma), at(p.T1), at(p.xi)
     rough_c = p.rough[r, j0] | p.rough[r, j1]
     # one more table lookup at each row's crossing, then the secant step inside the
     # half of the bracket that holds it: the table's own contour, not the chord's
     rin = np.flatnonzero(has & (d0 != d1))
     if rin.size:
-        look = p.lookup(lq_c[rin], p.lr[rin])
-        dm = look.N - N_c
+        out, source, _ = p.lookup(xi_c[rin], p.R[rin])
+        N_m, s_m, T_m = out[:, 0], out[:, 1], out[:, 2]
+        dm = N_m - N_c
         jo = np.where(dm < 0, j0[rin], j1[rin])  # the bracket end across the crossing
         do = d[rin, jo]
-        sel = look.valid & np.isfinite(dm) & np.isfinite(look.sigma) & (do != dm)
+        sel = (source < Source.INVALID) & np.isfinite(dm) & np.isfinite(s_m) & (do != dm)
         rs, jo, dm, do = rin[sel], jo[sel], dm[sel], do[sel]
         u = dm / (dm - do)
         lq_c[rs] += u * (p.lq[rs, jo] - lq_c[rs])
-        s_c[rs] = look.sigma[sel] + u * (p.sigma[rs, jo] - look.sigma[sel])
-        T_c[rs] = look.T1[sel] + u * (p.T1[rs, jo] - look.T1[sel])
-        rough_c[rs] |= look.source[sel] >= 1
+        s_c[rs] = s_m[sel] + u * (p.sigma[rs, jo] - s_m[sel])
+        T_c[rs] = T_m[sel] + u * (p.T1[rs, jo] - T_m[sel])
+        rough_c[rs] |= source[sel] >= 1
     first = np.argmax(finite, axis=1)
     last = n - 1 - np.argmax(finite[:, ::-1], axis=1)
     any_f = finite.any(axis=1)
@@ -225,8 +223,8 @@ def _runs(p: _Plane, N_c: float) -> list[_Run]:
         return [lr, mix(p.lq), mix(p.sigma), mix(p.T1), 1.0]
 
     out: list[_Run] = []
-    starts = np.flatnonzero(has & ~np.r_[False, has[:-1]])
-    stops = np.flatnonzero(has & ~np.r_[has[1:], False])
+    edges = np.diff(np.concatenate(([0], has.view(np.int8), [0])))  # +1 up, -1 down
+    starts, stops = np.flatnonzero(edges[:-1] == 1), np.flatnonzero(edges[1:] == -1)
     for j, k in zip(starts, stops, strict=True):
         block = np.column_stack(
             [p.lr[j : k + 1], lq_c[j : k + 1], s_c[j : k + 1], T_c[j : k + 1], rough_c[j : k + 1]]
