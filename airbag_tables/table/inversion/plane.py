@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numba import njit
 
 from ...core.model import burst_pressure_ratio, retardation
 from ...solver import Solution, Status
@@ -78,7 +79,7 @@ def _plane(tables: Tables, S: float, k: float, burst_psi: float) -> _Plane:
         xi = np.append(xi, 1.0)
     # just inside the bounce line: Q_b itself can round to its far side in the lookup
     xi[0] = 1e-9
-    xi = np.broadcast_to(xi, (R.size, xi.size))
+    xi = np.ascontiguousarray(np.broadcast_to(xi, (R.size, xi.size)))
     out, source, log_qb = _table_only(
         tables, xi, np.broadcast_to(R[:, None], xi.shape), S, k, burst_psi
     )
@@ -154,37 +155,68 @@ class _Run:
     exit_hi: bool
 
 
+@njit(cache=True)
+def _row_crossings(N, sigma, T1, lq, xi, rough, N_c):
+    """Per row of a plane, the first crossing of ``N = N_c`` (from above) between a
+    finite sample and the previous finite one: whether there is one, the two samples,
+    the chord's lq, sigma, T1 and xi there, whether either sample is rough, and the
+    row's side of the contour (:data:`_IN` or, without a crossing, :data:`_LEFT` where
+    its first finite sample is below ``N_c``, :data:`_RIGHT` where its last is above,
+    else :data:`_NONE`) with its first and last finite samples."""
+    m, n = N.shape
+    has = np.zeros(m, dtype=np.bool_)
+    j0, j1 = np.zeros(m, dtype=np.int64), np.zeros(m, dtype=np.int64)
+    chord = np.empty((m, 4))  # lq, sigma, T1, xi
+    rough_c = np.zeros(m, dtype=np.bool_)
+    side = np.full(m, _NONE, dtype=np.int64)
+    first, last = np.zeros(m, dtype=np.int64), np.full(m, n - 1, dtype=np.int64)
+    for r in range(m):
+        prev, f = -1, -1
+        for j in range(n):
+            d = N[r, j] - N_c
+            if not (np.isfinite(d) and np.isfinite(sigma[r, j])):
+                continue
+            if f < 0:
+                f = j
+            last[r] = j
+            if not has[r] and prev >= 0 and N[r, prev] - N_c >= 0 and d <= 0:
+                has[r], j0[r], j1[r] = True, prev, j
+            prev = j
+        a, b = j0[r], j1[r]
+        d0, d1 = N[r, a] - N_c, N[r, b] - N_c
+        t = d0 / (d0 - d1) if has[r] and d0 != d1 else 0.0
+        chord[r, 0] = lq[r, a] + t * (lq[r, b] - lq[r, a])
+        chord[r, 1] = sigma[r, a] + t * (sigma[r, b] - sigma[r, a])
+        chord[r, 2] = T1[r, a] + t * (T1[r, b] - T1[r, a])
+        chord[r, 3] = xi[r, a] + t * (xi[r, b] - xi[r, a])
+        rough_c[r] = rough[r, a] or rough[r, b]
+        if f >= 0:
+            first[r] = f
+            if N[r, f] - N_c < 0:
+                side[r] = _LEFT
+            if N[r, last[r]] - N_c > 0:
+                side[r] = _RIGHT
+        else:
+            last[r] = n - 1
+        if has[r]:
+            side[r] = _IN
+    return has, j0, j1, chord, rough_c, side, first, last
+
+
 def _runs(p: _Plane, N_c: float) -> list[_Run]:
     """The table's contour ``N = N_c``: its crossing on each row (between two samples,
     then one more lookup there and a secant step), grouped in runs of consecutive
     rows, each with the points where it leaves the landed side between rows."""
-    m, n = p.N.shape
+    m = p.N.shape[0]
     d = p.N - N_c
-    finite = np.isfinite(d) & np.isfinite(p.sigma)
-    cols = np.arange(n)
-    # pair every finite sample with the previous finite one of its row
-    prev = np.maximum.accumulate(np.where(finite, cols, -1), axis=1)
-    a = np.concatenate([np.full((m, 1), -1), prev[:, :-1]], axis=1)
+    has, j0, j1, chord, rough_c, side, first, last = _row_crossings(
+        p.N, p.sigma, p.T1, p.lq, p.xi, p.rough, N_c
+    )
+    lq_c, s_c, T_c, xi_c = chord.T
     r = np.arange(m)
-    ok = finite & (a >= 0)
-    a0 = np.maximum(a, 0)
-    with np.errstate(invalid="ignore"):
-        cross = ok & (d[r[:, None], a0] >= 0) & (d <= 0)
-    has = cross.any(axis=1)
-    j1 = np.argmax(cross, axis=1)
-    j0 = a0[r, j1]
-    d0, d1 = d[r, j0], d[r, j1]
-    with np.errstate(invalid="ignore", divide="ignore"):
-        t = np.where(has & (d0 != d1), d0 / (d0 - d1), 0.0)
-
-    def at(v: np.ndarray) -> np.ndarray:
-        return v[r, j0] + t * (v[r, j1] - v[r, j0])
-
-    lq_c, s_c, T_c, xi_c = at(p.lq), at(p.sigma), at(p.T1), at(p.xi)
-    rough_c = p.rough[r, j0] | p.rough[r, j1]
     # one more table lookup at each row's crossing, then the secant step inside the
     # half of the bracket that holds it: the table's own contour, not the chord's
-    rin = np.flatnonzero(has & (d0 != d1))
+    rin = np.flatnonzero(has & (d[r, j0] != d[r, j1]))
     if rin.size:
         out, source, _ = p.lookup(xi_c[rin], p.R[rin])
         N_m, s_m, T_m = out[:, 0], out[:, 1], out[:, 2]
@@ -198,13 +230,6 @@ def _runs(p: _Plane, N_c: float) -> list[_Run]:
         s_c[rs] = s_m[sel] + u * (p.sigma[rs, jo] - s_m[sel])
         T_c[rs] = T_m[sel] + u * (p.T1[rs, jo] - T_m[sel])
         rough_c[rs] |= source[sel] >= 1
-    first = np.argmax(finite, axis=1)
-    last = n - 1 - np.argmax(finite[:, ::-1], axis=1)
-    any_f = finite.any(axis=1)
-    side = np.full(m, _NONE)
-    side[any_f & (d[r, first] < 0)] = _LEFT
-    side[any_f & (d[r, last] > 0)] = _RIGHT
-    side[has] = _IN
 
     def exit_point(j_in: int, j_out: int) -> list[float] | None:
         if side[j_out] not in (_LEFT, _RIGHT):

@@ -6,6 +6,7 @@ import math
 from typing import TYPE_CHECKING
 
 import numpy as np
+from numba import njit
 
 from .contour import _Contour, _Found, _inside
 from .plane import _Bag, _Run
@@ -16,27 +17,49 @@ if TYPE_CHECKING:
     pass
 
 
+@njit(cache=True)
 def _lower_bound(a, fa, da, b, fb, db):
     """Least value on ``[a, b]`` of a convex function with values ``fa, fb`` and slopes
     ``da, db`` at the ends: the lowest point of the upper envelope of its tangents
     there. A missing (NaN) slope bounds nothing on its side (it could be as steep as
     any), so with one tangent the bound is that line's least value on the interval,
-    and with none, -inf. Arrays (intervals elementwise) or floats."""
-    a, fa, da, b, fb, db = np.broadcast_arrays(
-        *(np.asarray(v, dtype=float) for v in (a, fa, da, b, fb, db))
-    )
+    and with none, -inf."""
     have_a, have_b = np.isfinite(da), np.isfinite(db)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        at_a = np.maximum(fa, fb + db * (a - b))  # the envelope at the ends
-        at_b = np.maximum(fa + da * (b - a), fb)
+    if not (have_a or have_b):
+        return -math.inf
+    if not have_b:
+        return min(fa, fa + da * (b - a))
+    if not have_a:
+        return min(fb, fb + db * (a - b))
+    low = min(max(fa, fb + db * (a - b)), max(fa + da * (b - a), fb))  # at the ends
+    if da != db:
         xc = (fb - fa + da * a - db * b) / (da - db)  # where the tangents cross
-        inside = (da != db) & (a < xc) & (xc < b)
-        at_c = np.where(inside, np.maximum(fa + da * (xc - a), fb + db * (xc - b)), np.inf)
-        both = np.minimum(np.minimum(at_a, at_b), at_c)
-        only_a = np.minimum(fa, fa + da * (b - a))
-        only_b = np.minimum(fb, fb + db * (a - b))
-    low = np.where(have_a, np.where(have_b, both, only_a), np.where(have_b, only_b, -np.inf))
-    return low if low.ndim else float(low)
+        if a < xc < b:
+            low = min(low, max(fa + da * (xc - a), fb + db * (xc - b)))
+    return low
+
+
+@njit(cache=True)
+def _suspect_flags(x, g, rough, margin):
+    # _suspects' test on every interval (compiled: a loop of scalars)
+    n = len(g)
+    out = np.zeros(max(n - 1, 0), dtype=np.bool_)
+    for i in range(n - 1):
+        if not g[i] * g[i + 1] > 0:
+            continue
+        sign = 1.0 if g[i] > 0 else -1.0
+        lim = margin * (4.0 if rough[i] or rough[i + 1] else 1.0)
+        # the slopes of the intervals before and after (NaN: none); for a convex curve
+        # their lines through the interval's ends lie below it inside
+        da = np.nan
+        if i >= 1 and x[i] != x[i - 1]:
+            da = (g[i] - g[i - 1]) / (x[i] - x[i - 1])
+        db = np.nan
+        if i + 2 < n and x[i + 2] != x[i + 1]:
+            db = (g[i + 2] - g[i + 1]) / (x[i + 2] - x[i + 1])
+        low = _lower_bound(x[i], sign * g[i], sign * da, x[i + 1], sign * g[i + 1], sign * db)
+        out[i] = low < lim
+    return out
 
 
 def _suspects(x: np.ndarray, g: np.ndarray, rough: np.ndarray, margin: float) -> list[int]:
@@ -44,20 +67,7 @@ def _suspects(x: np.ndarray, g: np.ndarray, rough: np.ndarray, margin: float) ->
     zeros may hide: the lines of the outer intervals, carried in from the ends, meet
     within the margin of zero (four margins next to rough cells), or an end is that
     close to it."""
-    n = len(g)
-    if n < 2:
-        return []
-    with np.errstate(invalid="ignore", divide="ignore"):
-        slope = np.diff(g) / np.diff(x)  # of each interval; NaN where it has no length
-    slope[np.diff(x) == 0] = np.nan
-    # the slopes of the intervals before and after each one (NaN: none); for a convex
-    # curve their lines through the interval's ends lie below it inside
-    da = np.concatenate([[np.nan], slope[:-1]])
-    db = np.concatenate([slope[1:], [np.nan]])
-    sign = np.sign(g[:-1])
-    lim = margin * np.where(rough[:-1] | rough[1:], 4.0, 1.0)
-    low = _lower_bound(x[:-1], sign * g[:-1], sign * da, x[1:], sign * g[1:], sign * db)
-    return np.flatnonzero((g[:-1] * g[1:] > 0) & (low < lim)).tolist()
+    return np.flatnonzero(_suspect_flags(x, g, rough, margin)).tolist()
 
 
 def _prescreen(
@@ -123,15 +133,19 @@ def _prescreen(
         todo[:] = False
         todo[idx[again | inward]] = True
     at = {e: n for n, e in enumerate(ends)}
-    a = np.array([at[(id(run), i)] for run, i in suspects])
-    b = np.array([at[(id(run), i + 1)] for run, i in suspects])
-    sign = np.sign(value[a])
-    low = _lower_bound(
-        lr[a], sign * value[a], sign * slope[a], lr[b], sign * value[b], sign * slope[b]
-    )
-    with np.errstate(invalid="ignore"):
-        cleared = ok[a] & ok[b] & (value[a] * value[b] > 0) & (low >= 2e-3)
-    return [sus for sus, c in zip(suspects, cleared, strict=True) if not c]
+    out = []
+    for run, i in suspects:
+        a, b = at[(id(run), i)], at[(id(run), i + 1)]
+        if not (ok[a] and ok[b]) or value[a] * value[b] <= 0:
+            out.append((run, i))
+            continue
+        sign = math.copysign(1.0, value[a])
+        low = _lower_bound(
+            lr[a], sign * value[a], sign * slope[a], lr[b], sign * value[b], sign * slope[b]
+        )
+        if low < 2e-3:
+            out.append((run, i))
+    return out
 
 
 class _Crossed(Exception):
