@@ -543,3 +543,28 @@ def test_brentq_takes_scipys_steps() -> None:
             _brentq(*bad)
         with pytest.raises(ValueError, match=r"signs|NaN"):
             brentq(*bad)
+
+
+def test_the_plane_is_the_lookup_at_its_orifices(tables) -> None:
+    """The inversion's plane (the lookup placed by each row's span fraction, in one
+    compiled call) against the public table-only lookup at the plane's own orifices,
+    over planes whose bounce line lies inside the table and below its smallest Q."""
+    from airbag_tables.table.inversion.plane import _plane
+
+    rng = np.random.default_rng(11)
+    low_rows = 0
+    for _ in range(12):
+        S = float(np.exp(rng.uniform(math.log(1.6), math.log(38.0))))
+        k, b = float(rng.choice([0.0, rng.uniform(0, 0.5)])), float(rng.uniform(0, 10))
+        p = _plane(tables, S, k, b)
+        R = np.broadcast_to(p.R[:, None], p.lq.shape)
+        ref = tables.lookup(np.exp(p.lq), R, S, k, b, refine=False)
+        qb = tables.bounce_line(p.R, S, k, b)
+        low_rows += int(np.sum(qb < tables.range("Q")[0]))
+        valid = np.isfinite(p.N)
+        np.testing.assert_array_equal(valid, ref.valid & np.isfinite(qb)[:, None])
+        for name in ("N", "sigma", "T1"):
+            np.testing.assert_allclose(
+                getattr(p, name)[valid], getattr(ref, name)[valid], rtol=1e-9
+            )
+    assert low_rows > 0  # the rows that start at the table's smallest Q were covered
