@@ -21,6 +21,12 @@ if TYPE_CHECKING:
     from ..lookup import Tables
 
 
+#: A row's side of the contour (plane._row_crossings).
+_IN, _LEFT, _RIGHT, _NONE = 0, 1, 2, 3
+# the Source codes as plain integers, for the compiled loops
+_LINEAR, _ROUGH, _INVALID = int(Source.LINEAR), int(Source.ROUGH), int(Source.INVALID)
+
+
 @dataclass(frozen=True)
 class _Bag:
     S: float
@@ -83,31 +89,46 @@ def _plane(tables: Tables, S: float, k: float, burst_psi: float) -> _Plane:
     out, source, log_qb = _table_only(
         tables, xi, np.broadcast_to(R[:, None], xi.shape), S, k, burst_psi
     )
-    lqb = log_qb[:, 0]
     q_lo, q_hi = (math.log(q) for q in tables.range("Q"))
-    lands = np.isfinite(lqb) & (lqb < q_hi)
-    # the row's samples run from its bounce line, or from the table's smallest Q where
-    # the bounce line is below it (interpolated between lines whose orifices all land)
-    start = np.where(lands, np.maximum(lqb, q_lo), q_hi)
-    lq = np.minimum(log_q_of(xi, start[:, None], q_hi), q_hi)
-    keep = lands[:, None] & (source < Source.INVALID)
-
-    def masked(a: np.ndarray) -> np.ndarray:
-        return np.where(keep, a, np.nan)
-
+    lq, values, rough = _plane_arrays(out, source, log_qb[:, 0], xi, q_lo, q_hi)
     return _Plane(
         R=R,
         lr=np.log(R),
         xi=xi,
         lq=lq,
-        N=masked(out[..., 0]),
-        sigma=masked(out[..., 1]),
-        T1=masked(out[..., 2]),
-        rough=(source == Source.ROUGH) | (source == Source.LINEAR),
+        N=values[0],
+        sigma=values[1],
+        T1=values[2],
+        rough=rough,
         lq_range=(q_lo, q_hi),
         lr_range=(math.log(R[0]), math.log(R[-1])),
         lookup=functools.partial(_table_only, tables, S=S, k=k, burst_psi=burst_psi),
     )
+
+
+@njit(cache=True)
+def _plane_arrays(out, source, log_qb, xi, q_lo, q_hi):
+    """The plane from its lookup: log Q of each sample, its N, sigma and T1 (NaN where
+    the table has none or the row does not land inside the table), and whether it is
+    rough (checked above half the tolerance, or interpolated linearly)."""
+    m, n = xi.shape
+    lq = np.empty((m, n))
+    values = np.full((3, m, n), np.nan)
+    rough = np.empty((m, n), dtype=np.bool_)
+    for r in range(m):
+        lands = np.isfinite(log_qb[r]) and log_qb[r] < q_hi
+        # the row's samples run from its bounce line, or from the table's smallest Q
+        # where the bounce line is below it (interpolated between lines whose
+        # orifices all land)
+        start = max(log_qb[r], q_lo) if lands else q_hi
+        for j in range(n):
+            lq[r, j] = min(log_q_of(xi[r, j], start, q_hi), q_hi)
+            code = source[r, j]
+            rough[r, j] = code in (_ROUGH, _LINEAR)
+            if lands and code < _INVALID:
+                for q in range(3):
+                    values[q, r, j] = out[r, j, q]
+    return lq, values, rough
 
 
 def _table_only(
@@ -132,9 +153,6 @@ def _table_only(
     log_qb = np.empty(xi.size)
     out, source = tables._interpolate(U, parallel=False, log_qb=log_qb, span_given=True)
     return out.reshape(*xi.shape, -1), source.reshape(xi.shape), log_qb.reshape(xi.shape)
-
-
-_IN, _LEFT, _RIGHT, _NONE = 0, 1, 2, 3
 
 
 @dataclass(frozen=True)
@@ -203,6 +221,25 @@ def _row_crossings(N, sigma, T1, lq, xi, rough, N_c):
     return has, j0, j1, chord, rough_c, side, first, last
 
 
+@njit(cache=True)
+def _secant_steps(rows, out, source, N_c, N, sigma, T1, lq, j0, j1, chord, rough_c):
+    """The secant step of each row's chord crossing from the table's values there
+    (``out``, ``source``): inside the half of the bracket that holds the contour, onto
+    the table's own contour rather than the chord's (``chord``, ``rough_c`` in place)."""
+    for i in range(rows.shape[0]):
+        r = rows[i]
+        dm, s_m, T_m = out[i, 0] - N_c, out[i, 1], out[i, 2]
+        jo = j0[r] if dm < 0 else j1[r]  # the bracket end across the crossing
+        do = N[r, jo] - N_c
+        if not (source[i] < _INVALID and np.isfinite(dm) and np.isfinite(s_m) and do != dm):
+            continue
+        u = dm / (dm - do)
+        chord[r, 0] += u * (lq[r, jo] - chord[r, 0])
+        chord[r, 1] = s_m + u * (sigma[r, jo] - s_m)
+        chord[r, 2] = T_m + u * (T1[r, jo] - T_m)
+        rough_c[r] = rough_c[r] or source[i] >= 1
+
+
 def _runs(p: _Plane, N_c: float) -> list[_Run]:
     """The table's contour ``N = N_c``: its crossing on each row (between two samples,
     then one more lookup there and a secant step), grouped in runs of consecutive
@@ -219,17 +256,7 @@ def _runs(p: _Plane, N_c: float) -> list[_Run]:
     rin = np.flatnonzero(has & (d[r, j0] != d[r, j1]))
     if rin.size:
         out, source, _ = p.lookup(xi_c[rin], p.R[rin])
-        N_m, s_m, T_m = out[:, 0], out[:, 1], out[:, 2]
-        dm = N_m - N_c
-        jo = np.where(dm < 0, j0[rin], j1[rin])  # the bracket end across the crossing
-        do = d[rin, jo]
-        sel = (source < Source.INVALID) & np.isfinite(dm) & np.isfinite(s_m) & (do != dm)
-        rs, jo, dm, do = rin[sel], jo[sel], dm[sel], do[sel]
-        u = dm / (dm - do)
-        lq_c[rs] += u * (p.lq[rs, jo] - lq_c[rs])
-        s_c[rs] = s_m[sel] + u * (p.sigma[rs, jo] - s_m[sel])
-        T_c[rs] = T_m[sel] + u * (p.T1[rs, jo] - T_m[sel])
-        rough_c[rs] |= source[sel] >= 1
+        _secant_steps(rin, out, source, N_c, p.N, p.sigma, p.T1, p.lq, j0, j1, chord, rough_c)
 
     def exit_point(j_in: int, j_out: int) -> list[float] | None:
         if side[j_out] not in (_LEFT, _RIGHT):
@@ -251,21 +278,16 @@ def _runs(p: _Plane, N_c: float) -> list[_Run]:
     edges = np.diff(np.concatenate(([0], has.view(np.int8), [0])))  # +1 up, -1 down
     starts, stops = np.flatnonzero(edges[:-1] == 1), np.flatnonzero(edges[1:] == -1)
     for j, k in zip(starts, stops, strict=True):
-        block = np.column_stack(
-            [p.lr[j : k + 1], lq_c[j : k + 1], s_c[j : k + 1], T_c[j : k + 1], rough_c[j : k + 1]]
-        )
         lo = exit_point(j, j - 1) if j > 0 else None
         hi = exit_point(k, k + 1) if k + 1 < m else None
-        block = np.vstack([x for x in ([lo], block, [hi]) if x[0] is not None])
-        out.append(
-            _Run(
-                lr=block[:, 0],
-                lq=block[:, 1],
-                sigma=block[:, 2],
-                T1=block[:, 3],
-                rough=block[:, 4] != 0,
-                exit_lo=lo is not None,
-                exit_hi=hi is not None,
-            )
-        )
+        a = int(lo is not None)
+        block = np.empty((k + 1 - j + a + int(hi is not None), 5))  # lr, lq, sigma, T1, rough
+        if lo is not None:
+            block[0] = lo
+        if hi is not None:
+            block[-1] = hi
+        for c, v in enumerate((p.lr, lq_c, s_c, T_c, rough_c)):
+            block[a : a + k + 1 - j, c] = v[j : k + 1]
+        lr, lq, sigma, T1, rough = block.T
+        out.append(_Run(lr, lq, sigma, T1, rough != 0, lo is not None, hi is not None))
     return out
