@@ -36,7 +36,7 @@ def _newton(f, jac, z0: tuple[float, float]) -> tuple[np.ndarray, float, float] 
     ``z0``, with Broyden's updates of the Jacobian between steps (``jac`` afresh where
     the residual falls less than twofold), each step at most 0.25 in log Q and log R;
     (root, the Jacobian's determinant and squared norm) once the residual is below
-    1e-5 (N within 1e-7 g, sigma within 1e-8: a hundred times inside the test of a
+    1e-5 (N within 1e-7 g, sigma within 1e-8: ten times or more inside the test of a
     converged root in :func:`_hybr`) or the step below 1e-10, else None. The 2 x 2
     algebra is written out in floats (numpy's solver costs more than a direct solve
     here)."""
