@@ -14,6 +14,9 @@ in ``benchmarks/lookup_accuracy.py --region landed``; the table is looked up wit
   lands in one stroke (no bounce line above the table's smallest Q; where a heavily
   loaded bag bottoms out on an almost sealed spring), lines with a bounce line, or a
   mixture of both.
+* ``by peak``: the same landings split by the peak retardation's branch, at the
+  impact (the pressure still rising when the load reaches the ground) or before it,
+  and by their line stencil.
 * ``--refine S K``: also build a table with S and k axes of S and K nodes (the landed
   side only: the grid cubes' Q and burst axes collapsed to 3 nodes each) and measure
   it on the same points; about 4 minutes for 49 and 9 nodes on 2 cores.
@@ -151,6 +154,17 @@ def main() -> None:
         share = np.sum((err["N"] > 0.005) & (kind == k)) / max(np.sum(err["N"] > 0.005), 1)
         line(f"  stencil: {label}", err, kind == k)
         print(f"{'':44}({100 * share:.0f} % of the points off by more than 0.5 % in N)")
+    # the peak retardation's branch: at the impact (the pressure still rising at the
+    # ground: the peak pressure is the pressure at impact) or before it
+    at_impact = np.abs(sol.P_peak - sol.P1) <= 1e-9 * sol.P1
+    off = err["N"] > 0.005
+    print("== by where the peak retardation is, and the line stencil's kinds")
+    for peak, where in ((at_impact, "peak at impact"), (~at_impact, "peak before impact")):
+        share = np.sum(off & peak) / max(np.sum(off), 1)
+        line(f"  {where}", err, peak)
+        print(f"{'':44}({100 * share:.0f} % of the points off by more than 0.5 % in N)")
+        for k, label in enumerate(("every line with a bounce line", "no line", "both kinds")):
+            line(f"    and {label}", err, peak & (kind == k))
     by_axis(tables, args.points, rng)
     if args.refine:
         fine = refined_table(*args.refine, Path("."))
