@@ -11,6 +11,7 @@ one that was there.
 
 from __future__ import annotations
 
+import collections
 import contextlib
 import hashlib
 import json
@@ -26,11 +27,13 @@ from typing import Any
 import numpy as np
 
 from ..solver import Status
+from .check import CellCheck
 from .compute import (
     BLOCK_CELLS,
     BLOCK_LINES,
     assemble,
     burst_thresholds,
+    lookup_side,
     solve_block,
     solve_lines,
 )
@@ -191,8 +194,6 @@ def build(
         Unwritable output, an existing table of another grid without ``resume`` or
         ``force``, bad options; raised before any work.
     """
-    from joblib import parallel_config
-
     out = Path(out) if out is not None else default_output()
     _check_options(backend, jobs, scheduler, resume, force, block_cells)
     _check_output(out)
@@ -217,11 +218,10 @@ def build(
     todo += [("lines", b) for b in range(n_line_blocks) if b not in done["lines"]]
     resumed = len(done["cells"]) + len(done["lines"])
     with _joblib_config(backend, scheduler, jobs) as config:
-        solved_now = _solve_blocks(
+        solved_now, grade = _solve_blocks(
             grid, todo, done, folder, thresholds, block_cells, config, progress=progress
         )
-        with parallel_config(**config):
-            ds = assemble(grid, done["cells"], done["lines"], thresholds, progress=progress)
+    ds = assemble(grid, done["cells"], done["lines"], thresholds, grade=grade)
     ds.attrs["fingerprint"] = table_fingerprint
     write_table(ds, out)
     shutil.rmtree(folder, ignore_errors=True)
@@ -316,10 +316,41 @@ def _solve_blocks(
     config: dict[str, Any],
     *,
     progress: bool,
-) -> int:
-    """Solve the blocks ``todo`` in parallel, checkpointing each; return cells solved."""
+) -> tuple[int, np.ndarray]:
+    """Solve the blocks ``todo`` in parallel, checkpointing each, and check the cells.
+
+    The line blocks go first: once they are all solved the cell check
+    (:class:`.check.CellCheck`) is planned here, its chunks go out ahead of the grid
+    blocks still waiting, and the cells are graded here while the workers finish the
+    grid, so that neither the check nor its grading waits for the whole grid.
+
+    Returns
+    -------
+    tuple
+        The cells solved now, and ``lookup_grade``.
+    """
     from joblib import Parallel, delayed, parallel_config
     from tqdm.auto import tqdm
+
+    n_lines = -(-grid.n_lines // BLOCK_LINES)
+    todo = sorted(todo, key=lambda t: t[0] != "lines")  # lines first, then cells in order
+    ready: collections.deque[int] = collections.deque()  # check chunks to send
+    state: dict[str, Any] = {"check": None, "grade": None}
+
+    def start_check() -> None:
+        check = CellCheck(lookup_side(grid, done["lines"], thresholds))
+        state["check"] = check
+        ready.extend(range(len(check.chunks)))
+        bar.total += check.size
+        bar.refresh()
+
+    def tasks(blocks: list[tuple[str, int]]) -> Iterator[Any]:
+        for kind, b in blocks:
+            while ready:  # the check's chunks, as soon as they can go
+                yield state["check"].task(ready.popleft())
+            yield delayed(_run_task)(grid, kind, b, block_cells, thresholds)
+        while ready:
+            yield state["check"].task(ready.popleft())
 
     solved_now = 0
     bar = tqdm(
@@ -331,23 +362,32 @@ def _solve_blocks(
         disable=not progress,
         smoothing=0.05,
     )
-    with bar:
-        if not todo:
-            return 0
-        with parallel_config(**config):
+    with bar, parallel_config(**config):
+        # two passes: the blocks (and the check's chunks as soon as it is planned), then
+        # the chunks that were planned too late to go out with them (or all of them,
+        # when every line block was resumed from a checkpoint)
+        for blocks in (todo, []):
+            if state["check"] is None and len(done["lines"]) == n_lines:
+                start_check()
             runner = Parallel(
                 return_as="generator_unordered",
                 batch_size=1,
                 pre_dispatch="all" if config["backend"] == "dask" else "2*n_jobs",
             )
-            for kind, block, arrays in runner(
-                delayed(_run_task)(grid, kind, b, block_cells, thresholds) for kind, b in todo
-            ):
+            for result in runner(tasks(blocks)):
+                if len(result) == 2:  # a chunk of the cell check
+                    bar.update(state["check"].record(*result))
+                    if state["check"].complete:
+                        state["grade"] = state["check"].grade()
+                    continue
+                kind, block, arrays = result
                 _save_block(folder, kind, block, arrays)
                 done[kind][block] = arrays
                 bar.update(_cells_of(kind, arrays))
                 solved_now += _cells_of(kind, arrays)
-    return solved_now
+                if kind == "lines" and len(done["lines"]) == n_lines:
+                    start_check()
+    return solved_now, state["grade"]
 
 
 def _summary(

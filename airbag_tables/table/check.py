@@ -166,12 +166,62 @@ def _solve_points(chunk: int, points: dict[str, np.ndarray]) -> tuple[int, dict[
     return chunk, {"N": sol.N, "sigma": sol.sigma, "T1": sol.T1, "status": sol.status}
 
 
+class CellCheck:
+    """The cell check of one table, in pieces that a scheduler can run in any order.
+
+    Only the lookup side of the table is read (:data:`.schema.LOOKUP_LAYOUT` without
+    ``lookup_grade``: the burst threshold, the bounce line and the landed side), so the
+    build starts the check as soon as those are solved, while grid cells are still being
+    solved. The midpoints are solved in chunks of :data:`CHECK_POINTS` (:meth:`task`,
+    :meth:`record`); :meth:`grade` grades the cells once every chunk is in.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The table's lookup side (or the whole table), without ``lookup_grade``.
+    """
+
+    def __init__(self, ds: Any) -> None:
+        self.tables = Tables.from_dataset(ds, Path("table being built"))
+        self.cells, self.points = cell_midpoints(self.tables)
+        todo = np.flatnonzero(np.isfinite(self.points["Q"]) & np.isfinite(self.points["burst_psi"]))
+        self.size = int(todo.size)
+        self.chunks = np.array_split(todo, max(1, -(-todo.size // CHECK_POINTS)))
+        self.solved = {name: np.full(len(self.cells), np.nan) for name in ("N", "sigma", "T1")}
+        self.solved["status"] = np.full(len(self.cells), -1, dtype=np.int8)
+        self._missing = set(range(len(self.chunks)))
+
+    def task(self, chunk: int) -> tuple[Any, tuple, dict]:
+        """The joblib task (``delayed``) that solves the midpoints of chunk ``chunk``."""
+        from joblib import delayed
+
+        c = self.chunks[chunk]
+        return delayed(_solve_points)(chunk, {a: self.points[a][c] for a in AXES})
+
+    def record(self, chunk: int, solved: dict[str, np.ndarray]) -> int:
+        """Keep the solves of chunk ``chunk``; return its number of midpoints."""
+        for name, v in solved.items():
+            self.solved[name][self.chunks[chunk]] = v
+        self._missing.discard(chunk)
+        return int(self.chunks[chunk].size)
+
+    @property
+    def complete(self) -> bool:
+        """Every chunk solved."""
+        return not self._missing
+
+    def grade(self) -> np.ndarray:
+        """``lookup_grade`` over :data:`.schema.CELL_DIMS` (:func:`grade_cells`)."""
+        return grade_cells(self.tables, self.cells, self.points, self.solved)
+
+
 def check_cells(ds: Any, *, progress: bool = True) -> np.ndarray:
     """Check the lookup in every landed-side cell a data chart draws.
 
     Solves the midpoint of each cell directly, in parallel under the joblib
     configuration in force, and grades the cell by the lookup's error there
-    (:func:`grade_cells`).
+    (:func:`grade_cells`). The build runs the same :class:`CellCheck` alongside the
+    solving of the grid cells.
 
     Parameters
     ----------
@@ -185,25 +235,18 @@ def check_cells(ds: Any, *, progress: bool = True) -> np.ndarray:
     ndarray of uint8
         ``lookup_grade`` over :data:`CELL_DIMS`.
     """
-    from joblib import Parallel, delayed
+    from joblib import Parallel
     from tqdm.auto import tqdm
 
-    tables = Tables.from_dataset(ds, Path("table being built"))
-    cells, points = cell_midpoints(tables)
-    todo = np.flatnonzero(np.isfinite(points["Q"]) & np.isfinite(points["burst_psi"]))
-    chunks = np.array_split(todo, max(1, -(-todo.size // CHECK_POINTS)))
-    solved = {name: np.full(len(cells), np.nan) for name in ("N", "sigma", "T1")}
-    solved["status"] = np.full(len(cells), -1, dtype=np.int8)
+    check = CellCheck(ds)
     runner = Parallel(return_as="generator_unordered", batch_size=1)
-    bar = tqdm(total=todo.size, unit="cell", unit_scale=True, desc="checking", disable=not progress)
+    bar = tqdm(
+        total=check.size, unit="cell", unit_scale=True, desc="checking", disable=not progress
+    )
     with bar:
-        for i, res in runner(
-            delayed(_solve_points)(i, {a: points[a][c] for a in AXES}) for i, c in enumerate(chunks)
-        ):
-            for name, v in res.items():
-                solved[name][chunks[i]] = v
-            bar.update(chunks[i].size)
-    return grade_cells(tables, cells, points, solved)
+        for i, res in runner(check.task(i) for i in range(len(check.chunks))):
+            bar.update(check.record(i, res))
+    return check.grade()
 
 
 #: Midpoints per joblib task of the cell check.

@@ -161,6 +161,39 @@ def solve_lines(
     return block, arrays
 
 
+def _line_arrays(
+    lines: dict[int, dict[str, np.ndarray]], thresholds: np.ndarray
+) -> dict[str, np.ndarray]:
+    """The lookup side's flat arrays from the solved line blocks, in block order."""
+    arrays = {
+        name: np.concatenate([lines[b][name] for b in range(len(lines))])
+        for name in ("Q_bounce", *LANDED_VARS, "status_landed")
+    }
+    arrays["burst_threshold_psi"] = thresholds
+    return arrays
+
+
+def lookup_side(grid: Grid, lines: dict[int, dict[str, np.ndarray]], thresholds: np.ndarray) -> Any:
+    """The table's lookup side alone: what its cell check reads (:class:`.check.CellCheck`).
+
+    Parameters
+    ----------
+    grid : Grid
+        The table grid.
+    lines : dict of int to dict of str to ndarray
+        Every block of :func:`solve_lines`, by block number.
+    thresholds : ndarray
+        :func:`burst_thresholds` of the grid [psi].
+
+    Returns
+    -------
+    xarray.Dataset
+        The burst threshold, bounce line and landed side, with the table's attributes;
+        no grid cubes, no ``lookup_grade``.
+    """
+    return to_dataset(grid, _line_arrays(lines, thresholds))
+
+
 def assemble(
     grid: Grid,
     cells: dict[int, dict[str, np.ndarray]],
@@ -168,10 +201,12 @@ def assemble(
     thresholds: np.ndarray,
     *,
     progress: bool = True,
+    grade: np.ndarray | None = None,
 ) -> Any:
     """The table from its solved blocks: the dataset, its cells checked and graded.
 
-    The cell check runs under the joblib configuration in force.
+    The cell check runs under the joblib configuration in force, unless its result is
+    given (``grade``: the build checks the cells while it solves the grid).
 
     Parameters
     ----------
@@ -183,6 +218,8 @@ def assemble(
         :func:`burst_thresholds` of the grid [psi].
     progress : bool, optional
         Show a progress bar for the cell check.
+    grade : ndarray of uint8, optional
+        ``lookup_grade`` already computed by a :class:`.check.CellCheck` of these lines.
 
     Returns
     -------
@@ -193,11 +230,10 @@ def assemble(
         name: np.concatenate([cells[b][name] for b in range(len(cells))])
         for name in FLOAT_VARS + INT_VARS
     }
-    for name in ("Q_bounce", *LANDED_VARS, "status_landed"):
-        arrays[name] = np.concatenate([lines[b][name] for b in range(len(lines))])
-    arrays["burst_threshold_psi"] = thresholds
+    arrays.update(_line_arrays(lines, thresholds))
     ds = to_dataset(grid, arrays)
-    grade = check_cells(ds, progress=progress)
+    if grade is None:
+        grade = check_cells(ds, progress=progress)
     ds["lookup_grade"] = (CELL_DIMS, grade, variable_attrs("lookup_grade"))
     return ds
 
@@ -259,7 +295,8 @@ def to_dataset(grid: Grid, arrays: dict[str, np.ndarray]) -> Any:
     grid : Grid
         The table grid.
     arrays : dict
-        Flat arrays (C order over the grid) of every stored variable.
+        Flat arrays (C order over the grid) of every stored variable; without the grid
+        cubes, the lookup side alone (:func:`lookup_side`).
 
     Returns
     -------
@@ -272,7 +309,7 @@ def to_dataset(grid: Grid, arrays: dict[str, np.ndarray]) -> Any:
         for a in grid.axes
     }
     data = {}
-    for name in FLOAT_VARS + INT_VARS:
+    for name in (v for v in FLOAT_VARS + INT_VARS if v in arrays):  # all, or none
         attrs = variable_attrs(name)
         if name == "status":
             attrs["flag_values"] = np.array([s.value for s in Status], dtype=np.int8)
