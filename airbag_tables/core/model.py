@@ -48,6 +48,7 @@ from .constants import (
     GAMMA,
     GROUND_HEIGHT_RATIO,
 )
+from .jit import JIT_OPTIONS
 
 _INV_GAMMA = 1.0 / GAMMA
 _FLOW_COEF = 2.0 * GAMMA / (GAMMA - 1.0)
@@ -55,7 +56,7 @@ _CHOKE_EXPONENT = (GAMMA + 1.0) / (2.0 * GAMMA)
 _PC = CRITICAL_PRESSURE_RATIO
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def discharge_coefficient(pressure_ratio: float) -> float:
     """Orifice discharge coefficient of the study.
 
@@ -74,13 +75,13 @@ def discharge_coefficient(pressure_ratio: float) -> float:
     return 0.9 - 0.3 / pressure_ratio
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def _subsonic_outflow(P: float, b: float) -> float:
     # b = P^(1/gamma), so P^(1 - 1/gamma) = P / b
     return discharge_coefficient(P) * math.sqrt(max(0.0, _FLOW_COEF * (P / b - 1.0)))
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def _subsonic_inflow(P: float, b: float) -> float:
     return discharge_coefficient(1.0 / P) * b * math.sqrt(max(0.0, _FLOW_COEF * (1.0 - P / b)))
 
@@ -94,7 +95,7 @@ _PHI_IN_CHOKED = (1.0 / _PC) ** _INV_GAMMA * math.sqrt(
 _ALPHA_IN_CHOKED = float(_subsonic_inflow(1.0 / _PC, (1.0 / _PC) ** _INV_GAMMA))
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def _alpha(P: float, b: float) -> float:
     if P >= _PC:
         return _ALPHA_CRIT * (P / _PC) ** _CHOKE_EXPONENT
@@ -105,7 +106,7 @@ def _alpha(P: float, b: float) -> float:
     return -_ALPHA_IN_CHOKED
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def alpha(P: float) -> float:
     """Orifice mass-flow function ``alpha(P)`` of eq. (1); positive out of the bag.
 
@@ -136,7 +137,7 @@ def alpha(P: float) -> float:
     return _alpha(P, P**_INV_GAMMA)
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def beta(P: float) -> float:
     """Bag air density over ambient, ``beta(P) = P^(1/gamma)``, of eq. (1).
 
@@ -157,7 +158,7 @@ def beta(P: float) -> float:
     return P**_INV_GAMMA
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def eps(P: float) -> float:
     """``eps(P) = P^(1/gamma - 1) / gamma = d beta / dP``, of eq. (1).
 
@@ -179,13 +180,13 @@ def eps(P: float) -> float:
     return P ** (_INV_GAMMA - 1.0) * _INV_GAMMA
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def linear_area(P: float, k: float) -> float:
     """Linear (Hookean, first-order) fabric law ``g(P) = 1 + k (P - 1)`` [-]."""
     return 1.0 + k * (P - 1.0)
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def linear_area_slope(P: float, k: float) -> float:
     """Slope of the linear fabric law, ``g'(P) = k`` [-]."""
     return k
@@ -203,7 +204,7 @@ fabric_area = linear_area
 fabric_area_slope = linear_area_slope
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def derivatives(P, y, v, Q, R, S, k, airborne):
     """Right-hand side of equations (1g) and (2g).
 
@@ -238,7 +239,7 @@ def derivatives(P, y, v, Q, R, S, k, airborne):
     return -(flow + gp * b * v) / (capacity * y), v, R * (gp * (P - 1.0) * S - 1.0)
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def _alpha_with(P, b, cd):
     # alpha(P) with a constant discharge coefficient cd > 0, or with discharge_law
     # (cd <= 0) evaluated at the upstream/downstream ratio, frozen at 1.894 when choked.
@@ -253,7 +254,7 @@ def _alpha_with(P, b, cd):
     return -c * _PHI_IN_CHOKED
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def canopy_drag(v, drag):
     """Canopy drag on the load over its weight, ``-v |v|`` when ``drag`` (else 0) [-].
 
@@ -264,7 +265,7 @@ def canopy_drag(v, drag):
     return -v * abs(v) if drag else 0.0
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def derivatives_with(P, y, v, Q, R, S, k, airborne, cd, drag):
     """:func:`derivatives` with another discharge law and, optionally, canopy drag.
 
@@ -297,7 +298,7 @@ def derivatives_with(P, y, v, Q, R, S, k, airborne, cd, drag):
     return -(flow + gp * b * v) / (capacity * y), v, R * (gp * (P - 1.0) * S - 1.0 + d)
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def retardation_rate(P, v, dP, a, S, k, drag):
     """Time derivative of :func:`retardation` plus :func:`canopy_drag` [g per unit T].
 
@@ -308,7 +309,7 @@ def retardation_rate(P, v, dP, a, S, k, drag):
     return rate - 2.0 * abs(v) * a if drag else rate
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def retardation(P, S, k):
     """Retardation of the load in g while the bag stands on the ground.
 
@@ -331,7 +332,7 @@ def retardation(P, S, k):
     return fabric_area(P, k) * (P - 1.0) * S - 1.0
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def residual_energy(P1, R, S, k, y1):
     """Energy of the air left in the bag at impact, over the descent kinetic energy.
 
@@ -455,7 +456,7 @@ def hoop_tension_lbf_in(
     return (P_peak - 1.0) * pressure_lbf_ft2 * stretched / 24.0
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def burst_pressure_ratio(burst_psi: float) -> float:
     """Bag pressure ratio at which a patch of gauge strength ``burst_psi`` bursts.
 

@@ -42,6 +42,7 @@ import numpy as np
 from numba import njit
 
 from .constants import AMBIENT_PRESSURE_PSI, CRITICAL_PRESSURE_RATIO
+from .jit import JIT_OPTIONS
 
 #: The kinds of vent law, as the compiled solver sees them.
 VENT_NONE, VENT_DOUBLE_ORIFICE, VENT_RELIEF_VALVE, VENT_CUSTOM = 0, 1, 2, 3
@@ -49,13 +50,13 @@ VENT_NONE, VENT_DOUBLE_ORIFICE, VENT_RELIEF_VALVE, VENT_CUSTOM = 0, 1, 2, 3
 DISCHARGE_MAX: float = 1.2
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def vent_law(P, y):
     """The user's vent law: rebound by the solver for :func:`custom_vent` [-]."""
     return 1.0
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def vent_area_factor(kind, a, b, below, P, y):
     """Orifice area over its design value for the vent law ``kind`` at ``(P, y)`` [-].
 

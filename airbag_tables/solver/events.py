@@ -30,6 +30,7 @@ from __future__ import annotations
 
 from numba import njit
 
+from ..core.jit import JIT_OPTIONS
 from ..core.model import retardation_rate
 from ..core.variants import VENT_DOUBLE_ORIFICE, VENT_RELIEF_VALVE
 from .rk import dense_output, rhs
@@ -46,7 +47,7 @@ EV_VALVE_FULL = 8
 EV_RETARDATION_PEAK = 9
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def event_value(st, kind, x):
     """The event function ``kind`` at the state ``x``; it changes sign at the event."""
     if kind == EV_GROUND:
@@ -68,7 +69,7 @@ def event_value(st, kind, x):
     return rhs(st, x)[0]
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def locate(st, kind, f_lo, f_hi, theta_hi=1.0):
     """Zero of the event function ``kind`` on theta in (0, theta_hi] of the step.
 
@@ -102,13 +103,13 @@ def locate(st, kind, f_lo, f_hi, theta_hi=1.0):
     return b if abs(fb) < abs(fa) else a
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def _earlier(st, kind, theta):
     if theta < st.theta:
         st.kind, st.theta = kind, theta
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def _burst_event(st):
     # The patch bursts where P first reaches P_burst: at the step's end, or before a
     # pressure maximum inside the step that exceeds it.
@@ -126,14 +127,14 @@ def _burst_event(st):
         _earlier(st, EV_BURST, locate(st, EV_BURST, s[0] - P_burst, work[0] - P_burst, th_hi))
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def _crossing(st, kind, f_lo, f_hi):
     # an event whose function goes from f_lo (not at its zero) to f_hi of the other sign
     if f_lo != 0.0 and (f_lo > 0.0) != (f_hi > 0.0):
         _earlier(st, kind, locate(st, kind, f_lo, f_hi))
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def _vent_events(st):
     # the double orifice's switch height; the relief valve's two pressures, each
     # crossed out of the valve's present phase
@@ -150,7 +151,7 @@ def _vent_events(st):
             _crossing(st, EV_VALVE_FULL, s[0] - Pf, s_new[0] - Pf)
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def find_event(st):
     """The first event inside the accepted step: ``st.kind`` and ``st.theta``.
 
@@ -174,7 +175,7 @@ def find_event(st):
         _vent_events(st)
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def end_of_step(st):
     """Cut the step at its event: ``st.s_new``, ``st.t_new`` and ``st.dP_end`` there.
 
@@ -204,7 +205,7 @@ def end_of_step(st):
     st.t_new = st.t + st.theta * st.h
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def switch_phase(st):
     """After an event: the patch opens the orifice, the load leaves or regains the bag,
     passes the double orifice's switch, or the relief valve changes phase."""

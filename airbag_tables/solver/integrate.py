@@ -28,6 +28,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
+from ..core.jit import JIT_OPTIONS
 from ..core.model import canopy_drag, residual_energy, retardation
 from ..core.threads import serialised
 from .events import (
@@ -61,7 +62,7 @@ T_MAX: float = 150.0
 MAX_STEPS: int = 200_000
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def _record(st, hist, t, x):
     """Row ``st.n_hist`` of the history: ``t`` and the state ``x`` (while there is room)."""
     if st.record:
@@ -73,14 +74,14 @@ def _record(st, hist, t, x):
         st.n_hist += 1
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def _retardation(st, x):
     """Retardation [g] at the state ``x`` on the bag: eq. (2)'s, plus the canopy's drag."""
     n = retardation(x[0], st.S, st.k)
     return n + canopy_drag(x[2], True) if st.drag else n
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def _start(st, Q, R, S, k, P_burst, rtol, atol, t_max, max_steps, record, stop_at_rest, opts):
     """Touchdown: the problem, ``P = P0``, ``y = 1``, ``dy/dT = -1``, no results yet."""
     st.Q, st.R, st.S, st.k, st.P_burst = Q, R, S, k, P_burst
@@ -104,7 +105,7 @@ def _start(st, Q, R, S, k, P_burst, rtol, atol, t_max, max_steps, record, stop_a
     st.rejected_before = False
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def _peak_with_drag(st, hist):
     """:func:`_peak` with canopy drag: the retardation depends on ``dy/dT`` too, and
     peaks where its own rate (:func:`~airbag_tables.core.model.retardation_rate`)
@@ -130,7 +131,7 @@ def _peak_with_drag(st, hist):
         st.P_peak = st.s_new[0]
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def _peak(st, hist):
     """The largest retardation in the accepted step: at a pressure maximum, and at its end.
 
@@ -160,7 +161,7 @@ def _peak(st, hist):
         st.P_peak = st.s_new[0]
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def _rebound(st):
     """Count a bounce when the load came to rest in the step; True when that ends it.
 
@@ -174,7 +175,7 @@ def _rebound(st):
     return False
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def _advance(st, hist):
     """Move to the step's end (or its event) and record it."""
     st.t = st.t_new
@@ -184,7 +185,7 @@ def _advance(st, hist):
     _record(st, hist, st.t, s)
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def _next_step(st):
     """The event's change of phase, the first stage and the size of the next step."""
     switch_phase(st)
@@ -201,7 +202,7 @@ def _next_step(st):
         st.h = max(st.t_max - st.t, H_MIN)
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def _landed(st):
     """The results at the ground; the status of the landing."""
     s = st.s
@@ -215,7 +216,7 @@ def _landed(st):
     return Status.LANDED if st.bounces == 0 else Status.LANDED_AFTER_BOUNCE
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def integrate(
     Q, R, S, k, P_burst, rtol, atol, t_max, max_steps, record, hist, state, opts, stop_at_rest=False
 ):
@@ -255,7 +256,7 @@ def integrate(
         _next_step(st)
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def integrate_point(Q, R, S, k, P_burst, rtol, atol, t_max, max_steps, record, hist, opts):
     """:func:`integrate` for a caller in Python: ``(status, results)``.
 
@@ -282,7 +283,7 @@ def integrate_point(Q, R, S, k, P_burst, rtol, atol, t_max, max_steps, record, h
     )
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def _integrate_one(
     j, Q, R, S, k, P_burst, rtol, atol, t_max, max_steps, out_f, out_i, dummy, state, opts
 ):
@@ -309,7 +310,7 @@ def _integrate_one(
     out_i[3, j] = st.n_steps
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def _integrate_batch(Q, R, S, k, P_burst, rtol, atol, t_max, max_steps, out_f, out_i, opts):
     dummy = np.empty((1, 4))
     state = new_state()
@@ -324,7 +325,7 @@ _PARALLEL_CHUNK = 64
 
 
 @serialised  # one parallel region at a time (core.threads)
-@njit(cache=True, parallel=True)
+@njit(**JIT_OPTIONS, parallel=True)
 def _integrate_batch_parallel(
     Q, R, S, k, P_burst, rtol, atol, t_max, max_steps, out_f, out_i, opts
 ):

@@ -18,6 +18,7 @@ import numpy as np
 from numba import njit
 
 from ..core.constants import GROUND_HEIGHT_RATIO
+from ..core.jit import JIT_OPTIONS
 from ..core.variants import (
     VENT_DOUBLE_ORIFICE,
     VENT_NONE,
@@ -49,7 +50,7 @@ FULL_STROKE: float = 0.01
 FULL_STROKE_TIGHTENING: float = 0.01
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def default_options():
     """The options row of the study's model."""
     row = np.zeros(N_OPTIONS)
@@ -60,7 +61,7 @@ def default_options():
     return row
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def apply_options(st, opts):
     """Copy the options row into the record and set the variants' starting phase."""
     st.y_ground = opts[OPT_Y_GROUND]
@@ -85,7 +86,7 @@ def apply_options(st, opts):
         st.valve = valve_phase(st.P0, st.vent_a, st.vent_b)
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def valve_phase(P, P_open, P_full):
     """0 shut (``P <= P_open``), 1 opening, 2 full open (``P >= P_full``)."""
     if P <= P_open:

@@ -17,6 +17,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from ..core.jit import JIT_OPTIONS
 from ..core.model import derivatives, derivatives_with
 from ..core.variants import VENT_NONE, vent_area_factor
 
@@ -55,7 +56,7 @@ H_MIN: float = 1e-13
 _SAFETY, _MAX_FACTOR, _MIN_FACTOR = 0.9, 10.0, 0.2
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def _rhs_variants(st, x):
     # the variants' right-hand side: the vent law's area factor on the orifice parameter
     # in force, and derivatives_with for a discharge law or canopy drag
@@ -67,7 +68,7 @@ def _rhs_variants(st, x):
     return derivatives(x[0], x[1], x[2], Qe, st.R, st.S, st.k, st.airborne)
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def rhs(st, x):
     """``(dP/dT, dy/dT, d2y/dT2)`` at the state ``x`` in the record's phase.
 
@@ -81,7 +82,7 @@ def rhs(st, x):
     return derivatives(x[0], x[1], x[2], st.Qe, st.R, st.S, st.k, st.airborne)
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def _stage_state(st, j):
     """``st.work = s + h sum_m A[j, m] K[m]``, the state of stage ``j``."""
     s, work, K, h = st.s, st.work, st.K, st.h
@@ -92,7 +93,7 @@ def _stage_state(st, j):
         work[i] = acc
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def _new_state(st):
     """``st.s_new``, the fifth-order solution; whether it is finite with ``P > 0``."""
     s, s_new, K, h = st.s, st.s_new, st.K, st.h
@@ -108,7 +109,7 @@ def _new_state(st):
     return finite
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def _rk_step_study(st):
     # the stages of the study's model: derivatives() called directly, so that the hot
     # loop is the one it was before the variants existed (as fast, bit for bit)
@@ -127,7 +128,7 @@ def _rk_step_study(st):
     return finite
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def _rk_step_variants(st):
     # the same with the variants' right-hand side
     K, work = st.K, st.work
@@ -140,7 +141,7 @@ def _rk_step_variants(st):
     return finite
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def rk_step(st):
     """One Dormand-Prince step of size ``st.h`` from ``st.s`` to ``st.s_new``.
 
@@ -154,7 +155,7 @@ def rk_step(st):
     return _rk_step_study(st)
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def error_norm(st):
     """RMS norm of the local error estimate, scaled by ``atol + rtol |s|``.
 
@@ -174,14 +175,14 @@ def error_norm(st):
     return np.sqrt(err / 3.0)
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def _reject(st, factor):
     st.h *= factor
     st.rejected_before = True
     return False
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def step(st):
     """Attempt one step; True when it is accepted.
 
@@ -207,7 +208,7 @@ def step(st):
     return True
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def dense_output(st, theta, out):
     """The continuous extension at ``t + theta h`` of the accepted step, into ``out``.
 

@@ -12,13 +12,14 @@ import numpy as np
 from numba import njit
 
 from ..core.constants import AMBIENT_PRESSURE_PSI
+from ..core.jit import JIT_OPTIONS
 from .integrate import MAX_STEPS, T_MAX, integrate
 from .options import default_options
 from .state import new_state
 from .status import Status
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def lands_in_one_stroke(Q, R, S, k, P_burst, rtol, atol):
     """True when the load reaches the ground without first coming to rest."""
     dummy = np.empty((1, 4))
@@ -30,7 +31,7 @@ def lands_in_one_stroke(Q, R, S, k, P_burst, rtol, atol):
     return status == Status.LANDED
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def burst_threshold(R, S, k, rtol, atol, out):
     """Largest patch burst pressure [psi] that bursts, for each (R, S, k).
 
@@ -62,7 +63,7 @@ def burst_threshold(R, S, k, rtol, atol, out):
         out[j] = (state[0].P_peak - 1.0) * AMBIENT_PRESSURE_PSI
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def bounce_line(R, S, k, P_burst, q_low, q_high, rtol, atol, out):
     """Orifice parameter of the bounce line on each (R, S, k, burst) line.
 

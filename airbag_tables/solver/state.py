@@ -44,6 +44,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from ..core.jit import JIT_OPTIONS
+
 _F8, _I8, _B1 = np.float64, np.int64, np.bool_
 
 #: The record's fields; see the module docstring.
@@ -114,7 +116,7 @@ STATE = np.dtype(
 )
 
 
-@njit(cache=True)
+@njit(**JIT_OPTIONS)
 def new_state():
     """A one-element array of :data:`STATE` for :func:`.integrate.integrate`."""
     return np.zeros(1, dtype=STATE)
