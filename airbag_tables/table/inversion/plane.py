@@ -59,7 +59,8 @@ class _Plane:
     """The table on the landed side of one (S, k, burst) plane.
 
     Rows are the table's R nodes; along each row the samples run from the table's
-    bounce line (``xi = 0``) to its largest Q (``xi = 1``). Values are table-only
+    bounce line, or its smallest Q where that is larger (``xi = 0``), to its largest Q
+    (``xi = 1``), at every fourth node of the table's xi. Values are table-only
     lookups, NaN where the table has none; ``rough`` marks the samples in cells whose
     checked error is above half the lookup tolerance (or interpolated linearly).
     """
