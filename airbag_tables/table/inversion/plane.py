@@ -60,7 +60,7 @@ class _Plane:
 
     Rows are the table's R nodes; along each row the samples run from the table's
     bounce line, or its smallest Q where that is larger (``xi = 0``), to its largest Q
-    (``xi = 1``), at every fourth node of the table's xi. Values are table-only
+    (``xi = 1``), on every :data:`_XI_STEP`-th node of the table's xi. Values are table-only
     lookups, NaN where the table has none; ``rough`` marks the samples in cells whose
     checked error is above half the lookup tolerance (or interpolated linearly).
     """
