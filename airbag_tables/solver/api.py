@@ -659,7 +659,7 @@ def solve_many_trusted(
     P_burst = burst_pressure_ratio(b_)
     # a writeable row, as solve_many's: numba compiles a read-only array apart
     options = (RTOL, ATOL, T_MAX, MAX_STEPS, out_f, out_i, PLAIN_ROW[None, :].copy())
-    _integrate_batch(Q, R, S_, k_, P_burst, *options)
+    _kernels(LINEAR_FABRIC, PLAIN.discharge_law, PLAIN.vent_law)[1](Q, R, S_, k_, P_burst, *options)
     return _solutions({"Q": Q, "R": R, "S": S_, "k": k_, "burst_psi": b_}, out_f, out_i, (n,))
 
 

@@ -215,8 +215,6 @@ def _row_crossings(N, sigma, T1, lq, xi, rough, N_c):
                 side[r] = _LEFT
             if N[r, last[r]] - N_c > 0:
                 side[r] = _RIGHT
-        else:
-            last[r] = n - 1
         if has[r]:
             side[r] = _IN
     return has, j0, j1, chord, rough_c, side, first, last
