@@ -204,7 +204,7 @@ def test_parallel_batch_equals_serial() -> None:
 def test_trusted_paths_give_solve_s_numbers_exactly() -> None:
     """The inner loops' unchecked solves (one point, a batch) against solve/solve_many,
     to the last bit, over landings, rebounds and patches."""
-    from airbag_tables.solver.api import solve_many_trusted, solve_trusted
+    from airbag_tables.solver.trusted import bag_solver, solve_many_trusted, solve_trusted
 
     rng = np.random.default_rng(3)
     Q = np.exp(rng.uniform(math.log(0.05), math.log(4.0), 40))
@@ -220,3 +220,15 @@ def test_trusted_paths_give_solve_s_numbers_exactly() -> None:
             one, s = solve_trusted(Q[i], R[i], S, k, b), solve(Q[i], R[i], S, k=k, burst_psi=b)
             assert (one.status, one.n_steps) == (s.status, s.n_steps)
             np.testing.assert_array_equal([one.N, one.sigma, one.T1], [s.N, s.sigma, s.T1])
+        fast = bag_solver(S, k, b)
+        for i in range(1, 40, 5):
+            one, s = fast(Q[i], R[i]), solve(Q[i], R[i], S, k=k, burst_psi=b)
+            assert one.status is s.status
+            for name, value in vars(s).items():  # every field, NaN where it is NaN
+                np.testing.assert_array_equal(getattr(one, name), value, err_msg=name)
+
+
+def test_statuses_by_code_are_the_members() -> None:
+    from airbag_tables.solver.status import STATUSES
+
+    assert [STATUSES[int(s)] for s in Status] == list(Status)

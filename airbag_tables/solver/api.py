@@ -19,6 +19,7 @@ extensible fabric, and Table 1 (the RAE drop tests, the doctest below).
 
 from __future__ import annotations
 
+import collections
 import functools
 import types
 from dataclasses import dataclass, field
@@ -50,7 +51,7 @@ from .integrate import (
 )
 from .options import PLAIN, PLAIN_ROW, check_variants, options_rows
 from .state import RESULT_FIELDS
-from .status import Status
+from .status import STATUSES, Status
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -66,6 +67,9 @@ __all__ = [
     "solve",
     "solve_many",
 ]
+
+#: The kernel's results of one landing by name (:data:`.state.RESULT_FIELDS`).
+_Results = collections.namedtuple("_Results", RESULT_FIELDS)
 
 #: The names under which the model's compiled functions call the fabric law.
 _FABRIC_NAMES = ("fabric_area", "fabric_area_slope")
@@ -314,31 +318,32 @@ def _check_point(Q: Any, R: Any, S: Any, k: Any, burst_psi: Any) -> tuple[float,
     )
 
 
-def _solution(
-    point: tuple[float, ...], res: dict[str, Any], status: Status, history: Any
-) -> Solution:
-    """The :class:`Solution` of one landing from its inputs and results."""
+def _solution(point: tuple[float, ...], values: tuple, status: Status, history: Any) -> Solution:
+    """The :class:`Solution` of one landing from its inputs and the kernel's results
+    (the tuple of :data:`.state.RESULT_FIELDS`)."""
+    res = _Results._make(values)
     landed = status.landed
     Q, R, S, k, burst_psi = point
+    nan = np.nan
     fields = {
         "Q": Q,
         "R": R,
         "S": S,
         "k": k,
         "burst_psi": burst_psi,
-        "N": res["N"] if landed else np.nan,
-        "sigma": res["sigma"],
-        "T1": res["T1"],
-        "P1": res["P1"],
-        "residual_energy": res["residual_energy"],
-        "bounces": res["bounces"],
-        "lifted": res["lifted"],
-        "T_peak": res["T_peak"] if landed else np.nan,
-        "P_peak": res["P_peak"] if landed else np.nan,
-        "N_flow": res["N_flow"] if landed else np.nan,
+        "N": res.N if landed else nan,
+        "sigma": res.sigma,
+        "T1": res.T1,
+        "P1": res.P1,
+        "residual_energy": res.residual_energy,
+        "bounces": res.bounces,
+        "lifted": res.lifted,
+        "T_peak": res.T_peak if landed else nan,
+        "P_peak": res.P_peak if landed else nan,
+        "N_flow": res.N_flow if landed else nan,
         "status": status,
-        "n_steps": res["n_steps"],
-        "n_fev": res["n_fev"],
+        "n_steps": res.n_steps,
+        "n_fev": res.n_fev,
         "history": history,
     }
     # the frozen dataclass's __init__ without its 19 object.__setattr__ calls (4.8 us
@@ -470,42 +475,12 @@ def solve(
     options = (float(rtol), float(atol), float(t_max), int(max_steps), history, hist, opts)
     kernels = _kernels(law, var.discharge_law, var.vent_law)
     code, values = kernels[0](*point[:4], burst_pressure_ratio(point[4]), *options)
-    status = Status(code)
-    res = dict(zip(RESULT_FIELDS, values, strict=True))
+    status = STATUSES[code]
     hist_ds = None
     if history:
-        n_hist = min(res["n_hist"], cap)
+        n_hist = min(_Results._make(values).n_hist, cap)
         hist_ds = _history_dataset(hist[:n_hist], point[2], point[3], law, status, var.drag)
-    return _solution(point, res, status, hist_ds)
-
-
-#: One-row history buffer of the trusted path (no history is recorded).
-_NO_HISTORY = np.empty((1, 4))
-
-
-def solve_trusted(Q: float, R: float, S: float, k: float, burst_psi: float) -> Solution:
-    """:func:`solve` of the study's bag (default options) for arguments already checked.
-
-    For the package's own inner loops (the inversions call it thousands of times): it
-    skips the argument checks, so that a call costs the integration and little else.
-    The numbers are :func:`solve`'s exactly.
-
-    Parameters
-    ----------
-    Q, R, S, k : float
-        Model parameters inside their domains [-].
-    burst_psi : float
-        Patch burst pressure, gauge, >= 0 [psi].
-
-    Returns
-    -------
-    Solution
-    """
-    options = (RTOL, ATOL, T_MAX, MAX_STEPS, False, _NO_HISTORY, PLAIN_ROW)
-    kernels = _kernels(LINEAR_FABRIC, PLAIN.discharge_law, PLAIN.vent_law)
-    code, values = kernels[0](Q, R, S, k, burst_pressure_ratio(burst_psi), *options)
-    res = dict(zip(RESULT_FIELDS, values, strict=True))
-    return _solution((Q, R, S, k, burst_psi), res, Status(code), None)
+    return _solution(point, values, status, hist_ds)
 
 
 def _history_dataset(
@@ -626,41 +601,6 @@ def solve_many(
     kernel = _integrate_batch_parallel if parallel and plain else kernels[1]
     kernel(*inputs, *options)
     return _solutions(arrays, out_f, out_i, shape)
-
-
-def solve_many_trusted(
-    Q: np.ndarray, R: np.ndarray, S: float, k: float, burst_psi: float
-) -> Solutions:
-    """:func:`solve_many` of the study's bag (default options) for arguments already
-    checked: 1-D float64 arrays ``Q`` and ``R`` and one (S, k, burst) for the batch.
-
-    For the package's own inner loops (the inversions' small batches of solves), as
-    :func:`solve_trusted` is for one point: it skips the checks and the broadcasting,
-    whose fixed cost is most of a batch of a few points. The numbers are
-    :func:`solve_many`'s exactly.
-
-    Parameters
-    ----------
-    Q, R : ndarray
-        Orifice and height parameters, 1-D, same length, inside their domains [-].
-    S, k : float
-        Loading parameter and linear fabric stretch [-].
-    burst_psi : float
-        Patch burst pressure, gauge, >= 0 [psi].
-
-    Returns
-    -------
-    Solutions
-    """
-    n = Q.shape[0]
-    out_f = np.empty((7, n))
-    out_i = np.empty((4, n), dtype=np.int64)
-    S_, k_, b_ = (np.full(n, float(v)) for v in (S, k, burst_psi))
-    P_burst = burst_pressure_ratio(b_)
-    # a writeable row, as solve_many's: numba compiles a read-only array apart
-    options = (RTOL, ATOL, T_MAX, MAX_STEPS, out_f, out_i, PLAIN_ROW[None, :].copy())
-    _kernels(LINEAR_FABRIC, PLAIN.discharge_law, PLAIN.vent_law)[1](Q, R, S_, k_, P_burst, *options)
-    return _solutions({"Q": Q, "R": R, "S": S_, "k": k_, "burst_psi": b_}, out_f, out_i, (n,))
 
 
 def _solutions(

@@ -261,12 +261,15 @@ def integrate_point(Q, R, S, k, P_burst, rtol, atol, t_max, max_steps, record, h
     """:func:`integrate` for a caller in Python: ``(status, results)``.
 
     ``results`` is the tuple of the record's :data:`.state.RESULT_FIELDS`, so that no
-    record crosses into Python (reading one there costs microseconds a field).
+    record crosses into Python (reading one there costs microseconds a field), and
+    ``status`` is the :class:`.Status` code as a plain integer (a member would be
+    boxed into Python through the enum's constructor, a microsecond or two a call):
+    :data:`.status.STATUSES` gives the member.
     """
     state = new_state()
     status = integrate(Q, R, S, k, P_burst, rtol, atol, t_max, max_steps, record, hist, state, opts)
     st = state[0]
-    return status, (
+    return status.value, (
         st.N,
         st.sigma,
         st.T1,

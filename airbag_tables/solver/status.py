@@ -45,3 +45,8 @@ _MESSAGES = {
         "repeats this one and the load never lands"
     ),
 }
+
+#: The members by code, ``STATUSES[code] is Status(code)``: the codes run 0, 1, 2, ...,
+#: and an indexed tuple costs a small part of the enum's own lookup (the inversions'
+#: inner loops turn thousands of codes into members).
+STATUSES: tuple[Status, ...] = tuple(sorted(Status))

@@ -12,7 +12,7 @@ from numba import njit
 
 from ...core.model import burst_pressure_ratio, retardation
 from ...solver import Solution, Status
-from ...solver.api import solve_many_trusted, solve_trusted
+from ...solver.trusted import bag_solver, solve_many_trusted
 from ..coords import log_q_of
 from ..interpolation import Source
 from .results import _XI_STEP
@@ -34,7 +34,14 @@ class _Bag:
     burst_psi: float
 
     def solve(self, lq: float, lr: float) -> Solution:
-        return solve_trusted(math.exp(lq), math.exp(lr), self.S, self.k, self.burst_psi)
+        return self._solver(math.exp(lq), math.exp(lr))
+
+    @functools.cached_property
+    def _solver(self):
+        # the bag's own unchecked solver (found once: the inner loops make hundreds of
+        # calls); a cached_property writes the instance's dict, which a frozen
+        # dataclass allows
+        return bag_solver(self.S, self.k, self.burst_psi)
 
     def solve_many(self, lq: np.ndarray, lr: np.ndarray) -> Any:
         return solve_many_trusted(np.exp(lq), np.exp(lr), self.S, self.k, self.burst_psi)
@@ -78,8 +85,21 @@ class _Plane:
     lookup: Any  # the table-only lookup at (xi, R) arrays on this plane: _table_only
 
 
-@functools.lru_cache(maxsize=64)
-def _plane(tables: Tables, S: float, k: float, burst_psi: float) -> _Plane:
+@dataclass(frozen=True)
+class _Frame:
+    """What every plane of a table shares: its R rows, the samples' xi along them,
+    the first two columns of their lookup's points (:func:`_points`), the Q range."""
+
+    R: np.ndarray
+    lr: np.ndarray
+    xi: np.ndarray  # (m, n)
+    U: np.ndarray  # (m * n, 5): xi and R's axis coordinate filled
+    lq_range: tuple[float, float]
+    lr_range: tuple[float, float]
+
+
+@functools.lru_cache(maxsize=4)
+def _frame(tables: Tables) -> _Frame:
     R = tables.grid.axis("R").array
     xi = np.asarray(tables.grid.xi)[::_XI_STEP]
     if xi[-1] != 1.0:
@@ -87,22 +107,31 @@ def _plane(tables: Tables, S: float, k: float, burst_psi: float) -> _Plane:
     # just inside the bounce line: Q_b itself can round to its far side in the lookup
     xi[0] = 1e-9
     xi = np.ascontiguousarray(np.broadcast_to(xi, (R.size, xi.size)))
-    out, source, log_qb = _table_only(
-        tables, xi, np.broadcast_to(R[:, None], xi.shape), S, k, burst_psi
-    )
-    q_lo, q_hi = (math.log(q) for q in tables.range("Q"))
-    lq, values, rough = _plane_arrays(out, source, log_qb[:, 0], xi, q_lo, q_hi)
+    U = _points(tables, xi, np.broadcast_to(R[:, None], xi.shape))
+    for a in (R, xi, U):
+        a.flags.writeable = False
+    lq_range = tuple(math.log(q) for q in tables.range("Q"))
+    return _Frame(R, np.log(R), xi, U, lq_range, (math.log(R[0]), math.log(R[-1])))
+
+
+@functools.lru_cache(maxsize=64)
+def _plane(tables: Tables, S: float, k: float, burst_psi: float) -> _Plane:
+    f = _frame(tables)
+    U = f.U.copy()
+    out, source, log_qb = _table_only_at(tables, U, f.xi.shape, S, k, burst_psi)
+    q_lo, q_hi = f.lq_range
+    lq, values, rough = _plane_arrays(out, source, log_qb[:, 0], f.xi, q_lo, q_hi)
     return _Plane(
-        R=R,
-        lr=np.log(R),
-        xi=xi,
+        R=f.R,
+        lr=f.lr,
+        xi=f.xi,
         lq=lq,
         N=values[0],
         sigma=values[1],
         T1=values[2],
         rough=rough,
-        lq_range=(q_lo, q_hi),
-        lr_range=(math.log(R[0]), math.log(R[-1])),
+        lq_range=f.lq_range,
+        lr_range=f.lr_range,
         lookup=functools.partial(_table_only, tables, S=S, k=k, burst_psi=burst_psi),
     )
 
@@ -143,17 +172,34 @@ def _table_only(
     bounce line (NaN where its line has none): the same numbers for points inside the
     table, without the argument checks, whose fixed cost is most of a plane's few
     hundred points."""
+    return _table_only_at(tables, _points(tables, xi, R), xi.shape, S, k, burst_psi)
+
+
+def _points(tables: Tables, xi: np.ndarray, R: np.ndarray) -> np.ndarray:
+    """The lookup's transformed points (n, 5) with their first two columns, ``xi``
+    and R's axis coordinate, filled."""
     from ..coords import axis_coordinate
     from ..grid import AXES
 
     U = np.empty((xi.size, len(AXES)))
     U[:, 0] = xi.ravel()
     U[:, 1] = axis_coordinate(tables.grid, "R", R.ravel())
+    return U
+
+
+def _table_only_at(
+    tables: Tables, U: np.ndarray, shape: tuple, S: float, k: float, burst_psi: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`_table_only` at points from :func:`_points` (their last three columns
+    are filled here), as arrays of ``shape``."""
+    from ..coords import axis_coordinate
+    from ..grid import AXES
+
     for j, (name, x) in enumerate(zip(AXES[2:], (S, k, burst_psi), strict=True), start=2):
         U[:, j] = axis_coordinate(tables.grid, name, x)
-    log_qb = np.empty(xi.size)
+    log_qb = np.empty(U.shape[0])
     out, source = tables._interpolate(U, parallel=False, log_qb=log_qb, span_given=True)
-    return out.reshape(*xi.shape, -1), source.reshape(xi.shape), log_qb.reshape(xi.shape)
+    return out.reshape(*shape, -1), source.reshape(shape), log_qb.reshape(shape)
 
 
 @dataclass(frozen=True)
