@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from airbag_tables import solve_many
+from airbag_tables import solve, solve_many
 
 from .reference import reference_solve
 
@@ -81,9 +81,22 @@ def test_against_reference_bouncing_region() -> None:
         assert err[name].max() <= TOL, f"{name}: max error {err[name].max():.2e}"
 
 
+@pytest.mark.slow  # the reference takes about a minute on the first bag
+def test_long_flights_against_reference() -> None:
+    # Bags whose load flies off the bag for long (8 and 7 rebounds): the bag fills to
+    # ambient in flight, where the inflow goes as sqrt(1 - P) (solver.events,
+    # EV_EQUALISED). Stepping across that square root had left T1 0.4 % off here.
+    for Q, R, S in ((0.108, 0.059, 30.48), (0.163, 0.325, 21.99)):
+        ref = reference_solve(Q, R, S)
+        sol = solve(Q, R, S)
+        assert sol.bounces == ref.bounces
+        assert sol.T1 == pytest.approx(ref.T1, rel=TOL)
+        assert sol.sigma == pytest.approx(ref.sigma, abs=TOL)
+
+
 def test_custom_fabric_against_reference() -> None:
     # A non-linear user law, g = 1 + 0.3 (P - 1) - 0.05 (P - 1)^2, in both integrators.
-    from airbag_tables import custom_fabric, solve
+    from airbag_tables import custom_fabric
 
     law = custom_fabric(
         lambda P: 1 + 0.3 * (P - 1) - 0.05 * (P - 1) ** 2, lambda P: 0.3 - 0.1 * (P - 1)

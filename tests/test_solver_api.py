@@ -59,6 +59,7 @@ def test_custom_fabric_rejects_bad_laws() -> None:
         solve(1.0, 0.2, 10.0, k=0.25, fabric=law)
 
 
+@pytest.mark.slow  # a custom law compiled afresh, batch and point kernels: 13-16 s
 def test_custom_linear_law_equals_builtin_k() -> None:
     # The same law written by a user is integrated by a private compiled copy of the
     # solver (every function that reaches the fabric law rebound to it): the numbers are

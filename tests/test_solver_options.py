@@ -5,6 +5,10 @@ against closed forms.
   before the options existed: ``tests/data/accuracy_sample_before_options.npz`` holds
   that solver's ``solve_many`` results over the accuracy sample of
   tests/test_solver_accuracy.py (written by the commit before the options, 9d2dcb9).
+  Since the bag's pressure is set to ambient in flight (``EV_EQUALISED`` in
+  ``solver/events.py``) the landings after rebounds whose load flew off the bag differ
+  from those (23 of the 280, in sigma, T1 and P1, within the accuracy target); every
+  other result is bit-identical still.
 * Each option against tests/reference.py (DOP853 at rtol = 1e-11, the variants written
   there from the SPEC), to the accuracy target of the default solver (1e-4; the
   largest errors measured are printed by ``-s``).
@@ -75,9 +79,19 @@ def test_defaults_bit_identical_to_before_the_options(explicit: bool) -> None:
             "parachute_drag": False,
         }
     out = solve_many(*points, **kw)
+    # bit for bit but where the load landed after rebounds (flights: module notes)
+    same = ref["status"] != Status.LANDED_AFTER_BOUNCE
     for name in FIELDS:
+        assert _same_bits(getattr(out, name)[same], ref[name][same]), name
+    assert np.array_equal(out.n_steps[same], ref["n_steps"][same])
+    for name in ("N", "status", "bounces"):
         assert _same_bits(getattr(out, name), ref[name]), name
-    assert np.array_equal(out.n_steps, ref["n_steps"])
+    np.testing.assert_allclose(out.T1[~same], ref["T1"][~same], rtol=TOL_T1_REBOUND)
+    np.testing.assert_allclose(out.sigma[~same], ref["sigma"][~same], rtol=0, atol=TOL)
+    if explicit:  # the options given explicitly at their defaults: the defaults' bits
+        plain = solve_many(*points)
+        for name in FIELDS:
+            assert _same_bits(getattr(out, name), getattr(plain, name)), name
     one = solve(*(float(p[7]) for p in points[:3]), k=float(points[3][7]),
                 burst_psi=float(points[4][7]), **kw)  # fmt: skip
     assert one.N == ref["N"][7] or (math.isnan(one.N) and math.isnan(ref["N"][7]))

@@ -119,6 +119,50 @@ def test_small_orifice_bounces_then_lands() -> None:
     assert sol.T1 > 3
 
 
+def test_a_flight_is_ballistic_and_the_bag_fills_to_ambient() -> None:
+    # Off the bag the load is in free fall (eq. (2) without the bag's force): it lands
+    # on the bag again after 2 v/R at the speed it left it. The bag, its volume fixed,
+    # fills to ambient through the orifice (eq. (1) with the bag at rest) in the finite
+    # time of the quadrature below, the inflow going as sqrt(1 - P), and stays there.
+    # A long flight costs few steps: a parabola and a constant pressure are exact in a
+    # Runge-Kutta step (here 8 flights of up to 40 time units; stepping across the
+    # square root once took 2,800 steps over them, with P stuck 7e-7 below ambient).
+    from .reference import GAMMA, _alpha
+
+    Q, R, S = 0.108, 0.059, 30.48
+    sol = solve(Q, R, S, history=True)
+    T, P, y, v = (sol.history[x].values for x in ("T", "P", "y", "dydT"))
+    off = np.flatnonzero((y[:-1] == 1.0) & (v[:-1] > 0))  # the events set y = 1 exactly
+    on = np.flatnonzero((y == 1.0) & (v < 0))
+    assert sol.bounces == 8
+    assert len(off) >= 5
+
+    def fill_time(P0: float) -> float:  # dT = eps(P) dP / (-alpha(P) Q), eps = dbeta/dP
+        def dT(u: float) -> float:  # P = 1 - u^2 takes out the square root
+            p = 1.0 - u * u
+            return 2.0 * u * (p ** (1 / GAMMA - 1) / GAMMA) / (-_alpha(p) * Q)
+
+        return quad(dT, 0.0, np.sqrt(1.0 - P0), limit=200)[0]
+
+    filled = 0
+    for i in off:
+        j = on[on > i][0]
+        flight = 2.0 * v[i] / R
+        assert T[j] - T[i] == pytest.approx(flight, rel=1e-9)
+        assert v[j] == pytest.approx(-v[i], rel=1e-9)
+        assert j - i <= 40, f"a flight of {flight:.3g} took {j - i} steps"
+        t_fill = fill_time(P[i])
+        if t_fill < 0.9 * flight:
+            after = (T > T[i] + 1.1 * t_fill) & (T <= T[j])
+            assert np.all(np.abs(P[after] - 1.0) <= 1e-6), "the bag stays at ambient"
+            filled += 1
+    assert filled >= 5
+    # and the landing after the flights is the tight-tolerance integration's
+    tight = solve(Q, R, S, rtol=1e-11, atol=1e-13)
+    assert sol.T1 == pytest.approx(tight.T1, rel=1e-4)
+    assert sol.sigma == pytest.approx(tight.sigma, rel=1e-4)
+
+
 def test_k_zero_is_the_basic_theory_of_the_reference() -> None:
     # With k = 0 the extensible equations reduce to the basic theory's (g = 1, g' = 0):
     # against the independent integration of eqs. (1) and (2) (tests/reference.py)

@@ -10,6 +10,16 @@ restarted there (:func:`switch_phase`):
   then; his program opened the orifice at the next step, this locates it);
 * ``EV_LIFTOFF`` and ``EV_TOUCHDOWN``: on a rebound the load leaves the top of the
   bag (``y = 1``, going up) and lands on it again (``y = 1``, going down);
+* ``EV_EQUALISED``: while the load is off the bag, the bag's pressure reaches ambient
+  (``P = 1``). The bag's volume is then fixed, so the orifice flow alone moves ``P``
+  (eq. (1) with the bag at rest), and the flow goes as ``sqrt|P - 1|``: ``P`` arrives
+  at ambient in a finite time and stays there (``alpha(1) = 0``), but the right-hand
+  side has no bounded slope at ambient, and the steps stall next to it (measured: a
+  flight of 80 time units in 2,800 steps with ``P`` stuck 7e-7 below ambient, where
+  the exact solution had reached it within 0.02). At the end of the step that brings
+  ``P`` within :data:`P_EQUALISED` of ambient, or across it, ``P`` is set to 1, and
+  it then stays 1 to the last bit (every stage's ``dP/dT`` is 0) until the load lands
+  on the bag again; off the bag, ``P`` exerts no force on the load;
 * ``EV_PEAK``: ``dP/dT = 0`` from above, where the retardation of eq. (2) peaks
   between steps (used by the peak search and to find a burst before a pressure
   maximum; it does not restart the integration); ``EV_RETARDATION_PEAK`` is the
@@ -45,6 +55,12 @@ EV_SWITCH = 6
 EV_VALVE_OPEN = 7
 EV_VALVE_FULL = 8
 EV_RETARDATION_PEAK = 9
+EV_EQUALISED = 10
+
+#: Off the bag, a pressure ratio within this of 1 is taken as ambient (``EV_EQUALISED``):
+#: ten times the solver's relative tolerance, which cannot resolve ``P`` closer to a
+#: square-root flow law's end [-].
+P_EQUALISED: float = 1e-6
 
 
 @njit(**JIT_OPTIONS)
@@ -167,8 +183,15 @@ def find_event(st):
                 st.kind, st.theta = EV_GROUND, th
         if s_new[1] > 1.0 and s[1] <= 1.0:
             _earlier(st, EV_LIFTOFF, locate(st, EV_LIFTOFF, s[1] - 1.0, s_new[1] - 1.0))
-    elif s_new[1] < 1.0:
-        _earlier(st, EV_TOUCHDOWN, locate(st, EV_TOUCHDOWN, s[1] - 1.0, s_new[1] - 1.0))
+    else:
+        if s_new[1] < 1.0:
+            _earlier(st, EV_TOUCHDOWN, locate(st, EV_TOUCHDOWN, s[1] - 1.0, s_new[1] - 1.0))
+        # the bag reaches ambient at the step's end (no location: P goes as the
+        # square of the time left near ambient, and off the bag it moves nothing)
+        d_new = s_new[0] - 1.0
+        near = abs(d_new) <= P_EQUALISED or (s[0] - 1.0) * d_new < 0.0
+        if st.kind == EV_NONE and d_new != 0.0 and near:
+            st.kind = EV_EQUALISED
     if st.sealed:
         _burst_event(st)
     if st.vent != 0:
@@ -180,11 +203,15 @@ def end_of_step(st):
     """Cut the step at its event: ``st.s_new``, ``st.t_new`` and ``st.dP_end`` there.
 
     The event's own coordinate is set exactly (``y = 1``, ``y = y_end``,
-    ``P = P_burst``, the switch height or the valve's pressure); ``dP_end`` is
+    ``P = P_burst``, ``P = 1``, the switch height or the valve's pressure); ``dP_end`` is
     ``dP/dT`` at the end, in the old phase, for the peak search.
     """
     kind, s_new = st.kind, st.s_new
-    if kind != EV_NONE:
+    if kind == EV_EQUALISED:  # at the step's end: its own state, P set to ambient
+        s_new[0] = 1.0
+        st.dP_end = rhs(st, s_new)[0]
+        st.n_fev += 1
+    elif kind != EV_NONE:
         dense_output(st, st.theta, s_new)
         if kind in (EV_LIFTOFF, EV_TOUCHDOWN):
             s_new[1] = 1.0
