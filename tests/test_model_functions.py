@@ -75,3 +75,18 @@ def test_the_three_functions_compose_to_equations_1_and_2(P: float, y: float, v:
     assert dP == pytest.approx(-(alpha(P) * Q + beta(P) * v) / (eps(P) * y), rel=1e-13)
     assert dy == v
     assert dv == pytest.approx(R * (S * (P - 1) - 1), rel=1e-14)
+
+
+@pytest.mark.parametrize("cd", [-1.0, 0.6, 1.0])  # the study's law (cd <= 0), constants
+@pytest.mark.parametrize("drag", [False, True])
+def test_no_flow_at_ambient_off_the_bag(cd: float, drag: bool) -> None:
+    # At equal pressures inside and out no air flows (alpha(1) = 0 for every discharge
+    # law), so off the bag, its volume fixed, the pressure stays at ambient: the rule
+    # that sets it to 1 in flight (solver/events.py, EV_EQUALISED) rests on this.
+    from airbag_tables.core.model import derivatives_with
+
+    assert alpha(1.0) == 0.0
+    for k in (0.0, 0.3):
+        assert derivatives(1.0, 1.4, 0.2, 0.7, 0.2, 10.0, k, True) == (0.0, 0.2, -0.2)
+        dP, _, _ = derivatives_with(1.0, 1.4, 0.2, 0.7, 0.2, 10.0, k, True, cd, drag)
+        assert dP == 0.0

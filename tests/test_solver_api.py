@@ -205,7 +205,7 @@ def test_parallel_batch_equals_serial() -> None:
 def test_trusted_paths_give_solve_s_numbers_exactly() -> None:
     """The inner loops' unchecked solves (one point, a batch) against solve/solve_many,
     to the last bit, over landings, rebounds and patches."""
-    from airbag_tables.solver.trusted import bag_solver, solve_many_trusted, solve_trusted
+    from airbag_tables.solver.trusted import bag_solver, solve_many_trusted
 
     rng = np.random.default_rng(3)
     Q = np.exp(rng.uniform(math.log(0.05), math.log(4.0), 40))
@@ -218,7 +218,7 @@ def test_trusted_paths_give_solve_s_numbers_exactly() -> None:
         for name in ("status", "bounces", "lifted", "n_steps"):
             np.testing.assert_array_equal(getattr(batch, name), getattr(ref, name))
         for i in range(0, 40, 7):
-            one, s = solve_trusted(Q[i], R[i], S, k, b), solve(Q[i], R[i], S, k=k, burst_psi=b)
+            one, s = bag_solver(S, k, b)(Q[i], R[i]), solve(Q[i], R[i], S, k=k, burst_psi=b)
             assert (one.status, one.n_steps) == (s.status, s.n_steps)
             np.testing.assert_array_equal([one.N, one.sigma, one.T1], [s.N, s.sigma, s.T1])
         fast = bag_solver(S, k, b)
@@ -232,4 +232,5 @@ def test_trusted_paths_give_solve_s_numbers_exactly() -> None:
 def test_statuses_by_code_are_the_members() -> None:
     from airbag_tables.solver.status import STATUSES
 
-    assert [STATUSES[int(s)] for s in Status] == list(Status)
+    assert len(STATUSES) == len(Status)
+    assert all(STATUSES[int(s)] is s for s in Status)

@@ -7,8 +7,8 @@ against closed forms.
   tests/test_solver_accuracy.py (written by the commit before the options, 9d2dcb9).
   Since the bag's pressure is set to ambient in flight (``EV_EQUALISED`` in
   ``solver/events.py``) the landings after rebounds whose load flew off the bag differ
-  from those (23 of the 280, in sigma, T1 and P1, within the accuracy target); every
-  other result is bit-identical still.
+  from those (23 of the 280, in sigma, T1, P1 and the residual energy, and one in
+  ``N_flow``, within the accuracy target); every other result is bit-identical still.
 * Each option against tests/reference.py (DOP853 at rtol = 1e-11, the variants written
   there from the SPEC), to the accuracy target of the default solver (1e-4; the
   largest errors measured are printed by ``-s``).
@@ -79,15 +79,20 @@ def test_defaults_bit_identical_to_before_the_options(explicit: bool) -> None:
             "parachute_drag": False,
         }
     out = solve_many(*points, **kw)
-    # bit for bit but where the load landed after rebounds (flights: module notes)
-    same = ref["status"] != Status.LANDED_AFTER_BOUNCE
+    # bit for bit but on some landings after rebounds (their flights: module notes)
+    moved = out.n_steps != ref["n_steps"]
     for name in FIELDS:
-        assert _same_bits(getattr(out, name)[same], ref[name][same]), name
-    assert np.array_equal(out.n_steps[same], ref["n_steps"][same])
+        a, b = getattr(out, name), ref[name]
+        moved |= ~((a == b) | (np.isnan(a) & np.isnan(b))) if a.dtype.kind == "f" else a != b
+    assert moved.sum() < 40  # 23 since EV_EQUALISED
+    assert np.all(ref["status"][moved] == Status.LANDED_AFTER_BOUNCE)
+    for name in FIELDS:
+        assert _same_bits(getattr(out, name)[~moved], ref[name][~moved]), name
     for name in ("N", "status", "bounces"):
         assert _same_bits(getattr(out, name), ref[name]), name
-    np.testing.assert_allclose(out.T1[~same], ref["T1"][~same], rtol=TOL_T1_REBOUND)
-    np.testing.assert_allclose(out.sigma[~same], ref["sigma"][~same], rtol=0, atol=TOL)
+    np.testing.assert_allclose(out.T1[moved], ref["T1"][moved], rtol=TOL_T1_REBOUND)
+    for name in ("sigma", "P1", "residual_energy", "N_flow"):
+        np.testing.assert_allclose(getattr(out, name)[moved], ref[name][moved], rtol=TOL)
     if explicit:  # the options given explicitly at their defaults: the defaults' bits
         plain = solve_many(*points)
         for name in FIELDS:

@@ -123,10 +123,10 @@ def test_a_flight_is_ballistic_and_the_bag_fills_to_ambient() -> None:
     # Off the bag the load is in free fall (eq. (2) without the bag's force): it lands
     # on the bag again after 2 v/R at the speed it left it. The bag, its volume fixed,
     # fills to ambient through the orifice (eq. (1) with the bag at rest) in the finite
-    # time of the quadrature below, the inflow going as sqrt(1 - P), and stays there.
-    # A long flight costs few steps: a parabola and a constant pressure are exact in a
-    # Runge-Kutta step (here 8 flights of up to 40 time units; stepping across the
-    # square root once took 2,800 steps over them, with P stuck 7e-7 below ambient).
+    # time of the quadrature below, the inflow going as sqrt(1 - P), and stays there,
+    # exactly. A long flight costs few steps: a parabola and a constant pressure are
+    # exact in a Runge-Kutta step (here 5 flights of 7-28 time units; stepping across
+    # the square root once took 2,769 steps over them, solver/events.py).
     from .reference import GAMMA, _alpha
 
     Q, R, S = 0.108, 0.059, 30.48
@@ -154,7 +154,7 @@ def test_a_flight_is_ballistic_and_the_bag_fills_to_ambient() -> None:
         t_fill = fill_time(P[i])
         if t_fill < 0.9 * flight:
             after = (T > T[i] + 1.1 * t_fill) & (T <= T[j])
-            assert np.all(np.abs(P[after] - 1.0) <= 1e-6), "the bag stays at ambient"
+            assert np.all(P[after] == 1.0), "the bag stays at ambient"
             filled += 1
     assert filled >= 5
     # and the landing after the flights is the tight-tolerance integration's

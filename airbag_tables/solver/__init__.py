@@ -10,7 +10,8 @@ the compiled functions share), :mod:`.rk` (the Dormand-Prince step, error norm, 
 control and dense output), :mod:`.events` (ground, patch burst, the ``y = 1``
 crossings, the pressure peak; located on the dense output), :mod:`.integrate` (the
 loop, the peak search and bounce count, the batch kernels), :mod:`.searches` (burst
-threshold, bounce line) and :mod:`.api` (input checks, results, custom fabric laws).
+threshold, bounce line), :mod:`.api` (input checks, results, custom fabric laws) and
+:mod:`.trusted` (the unchecked solves of the package's inner loops).
 """
 
 from __future__ import annotations

@@ -1,8 +1,9 @@
 """The events of a landing, found inside an accepted step and located on its dense output.
 
 Every discontinuity of the model is an event, located on the continuous extension of
-the step (:func:`.rk.dense_output`) by a bracketing root finder; the integration is
-restarted there (:func:`switch_phase`):
+the step (:func:`.rk.dense_output`) by a bracketing root finder (all but
+``EV_EQUALISED``, which takes the step's end); the integration is restarted there
+(:func:`switch_phase`):
 
 * ``EV_GROUND``: ground contact, ``y = 0.15`` (the packed bag's lost stroke), terminal;
 * ``EV_BURST``: the orifice patch bursts where ``P`` first reaches
@@ -14,12 +15,18 @@ restarted there (:func:`switch_phase`):
   (``P = 1``). The bag's volume is then fixed, so the orifice flow alone moves ``P``
   (eq. (1) with the bag at rest), and the flow goes as ``sqrt|P - 1|``: ``P`` arrives
   at ambient in a finite time and stays there (``alpha(1) = 0``), but the right-hand
-  side has no bounded slope at ambient, and the steps stall next to it (measured: a
-  flight of 80 time units in 2,800 steps with ``P`` stuck 7e-7 below ambient, where
-  the exact solution had reached it within 0.02). At the end of the step that brings
-  ``P`` within :data:`P_EQUALISED` of ambient, or across it, ``P`` is set to 1, and
-  it then stays 1 to the last bit (every stage's ``dP/dT`` is 0) until the load lands
-  on the bag again; off the bag, ``P`` exerts no force on the load;
+  side has no bounded slope at ambient, and the steps stall next to it. Measured on
+  the bag Q = 0.108, R = 0.059, S = 30.48 (8 bounces, 5 flights of 85 time units in
+  all): 2,769 of its 3,417 steps were in flight, ``P`` stuck 7e-7 from ambient where
+  the exact solution had reached it within 0.02, and its T1 was 0.4 % off the
+  independent reference; with this event, 777 steps and 1.4e-5. At the end of the
+  step that brings ``P`` within :data:`P_EQUALISED` of ambient, or across it, ``P``
+  is set to 1 (no location: near ambient ``P`` goes as the square of the time left,
+  and off the bag it moves nothing), and it then stays 1 to the last bit (every
+  stage's ``dP/dT`` is 0, for every discharge and vent law: their flow vanishes at
+  ambient) until the load lands on the bag again. (A relief valve shut below its
+  opening pressure leaves ``P`` where it is: the rule then only rounds a pressure
+  already within ``P_EQUALISED`` of ambient.)
 * ``EV_PEAK``: ``dP/dT = 0`` from above, where the retardation of eq. (2) peaks
   between steps (used by the peak search and to find a burst before a pressure
   maximum; it does not restart the integration); ``EV_RETARDATION_PEAK`` is the
@@ -57,9 +64,11 @@ EV_VALVE_FULL = 8
 EV_RETARDATION_PEAK = 9
 EV_EQUALISED = 10
 
-#: Off the bag, a pressure ratio within this of 1 is taken as ambient (``EV_EQUALISED``):
-#: ten times the solver's relative tolerance, which cannot resolve ``P`` closer to a
-#: square-root flow law's end [-].
+#: Off the bag, a pressure ratio within this of 1 is taken as ambient (``EV_EQUALISED``)
+#: [-]. A fixed constant of the model, whatever the tolerance asked for: ten times the
+#: default relative tolerance, which cannot resolve ``P`` closer to the end of a
+#: square-root flow law (over 6,000 random bags, 1e-5 saved no more steps, and 1e-7
+#: few: README, "The chart database").
 P_EQUALISED: float = 1e-6
 
 

@@ -2,9 +2,10 @@
 
 A failed or unfinished integration is a status, never an exception and never a
 number that passes for a landing (Browning (1963) kept integrating through rebounds;
-the time and step limits are the package's). The codes are stored in the tables, and
-the compiled kernels return the members themselves (numba compiles an ``IntEnum``
-member to its integer), so no status is written as a bare integer.
+the time and step limits are the package's). The codes are stored in the tables. The
+compiled code works with the members (numba compiles an ``IntEnum`` member to its
+integer); where a code crosses into Python as an integer (the batch kernels' output
+arrays, the one-point kernel's result), :data:`STATUSES` turns it into its member.
 """
 
 from __future__ import annotations

@@ -25,7 +25,8 @@ _NO_HISTORY = np.empty((1, 4))
 
 
 def bag_solver(S: float, k: float, burst_psi: float) -> Callable[[float, float], Solution]:
-    """:func:`solve_trusted` at one bag loading, fabric and patch: a function of (Q, R).
+    """:func:`~.api.solve` of the study's bag (default options) at one bag loading,
+    fabric and patch, for arguments already checked: a function of (Q, R).
 
     What depends on the bag alone (the kernel, the patch's burst pressure ratio, the
     options) is found once, so that a call costs the integration and the result record.
@@ -54,24 +55,6 @@ def bag_solver(S: float, k: float, burst_psi: float) -> Callable[[float, float],
         return _solution((Q, R, S, k, burst_psi), values, STATUSES[code], None)
 
     return solve
-
-
-def solve_trusted(Q: float, R: float, S: float, k: float, burst_psi: float) -> Solution:
-    """:func:`~.api.solve` of the study's bag (default options) for arguments already
-    checked.
-
-    Parameters
-    ----------
-    Q, R, S, k : float
-        Model parameters inside their domains [-].
-    burst_psi : float
-        Patch burst pressure, gauge, >= 0 [psi].
-
-    Returns
-    -------
-    Solution
-    """
-    return bag_solver(S, k, burst_psi)(Q, R)
 
 
 def solve_many_trusted(

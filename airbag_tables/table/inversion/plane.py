@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import functools
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -37,7 +38,7 @@ class _Bag:
         return self._solver(math.exp(lq), math.exp(lr))
 
     @functools.cached_property
-    def _solver(self):
+    def _solver(self) -> Callable[[float, float], Solution]:
         # the bag's own unchecked solver (found once: the inner loops make hundreds of
         # calls); a cached_property writes the instance's dict, which a frozen
         # dataclass allows
@@ -108,10 +109,12 @@ def _frame(tables: Tables) -> _Frame:
     xi[0] = 1e-9
     xi = np.ascontiguousarray(np.broadcast_to(xi, (R.size, xi.size)))
     U = _points(tables, xi, np.broadcast_to(R[:, None], xi.shape))
-    for a in (R, xi, U):
+    lr = np.log(R)
+    for a in (R, lr, xi, U):  # shared by every plane of the table
         a.flags.writeable = False
-    lq_range = tuple(math.log(q) for q in tables.range("Q"))
-    return _Frame(R, np.log(R), xi, U, lq_range, (math.log(R[0]), math.log(R[-1])))
+    q_lo, q_hi = tables.range("Q")
+    lr_range = (math.log(R[0]), math.log(R[-1]))
+    return _Frame(R, lr, xi, U, (math.log(q_lo), math.log(q_hi)), lr_range)
 
 
 @functools.lru_cache(maxsize=64)
