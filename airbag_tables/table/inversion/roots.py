@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
 
 import numpy as np
 from numba import njit
@@ -12,9 +11,6 @@ from .contour import _Contour, _Found, _inside
 from .plane import _Bag, _Run
 from .results import _END_TOL, _EXIT_REACH, _MARGIN
 from .scalar import _brentq
-
-if TYPE_CHECKING:
-    pass
 
 
 @njit(cache=True)
