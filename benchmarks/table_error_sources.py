@@ -27,7 +27,8 @@ in ``benchmarks/lookup_accuracy.py --region landed``; the table is looked up wit
   lookup instead reads every line at one xi, from the bounce line interpolated to the
   point; where a stencil mixes lines with a bounce line and lines on which every
   orifice lands (their xi runs from the table's smallest Q), one xi is a different
-  orifice on each kind of line. About 1 ms a point.
+  orifice on each kind of line. Also the mix: per line on those stencils only, the
+  lookup elsewhere. About 1 ms a point.
 
 Run (from the repository root):
     python -m benchmarks.table_error_sources [--points 20000] [--refine 49 9] [--per-line]
@@ -235,6 +236,8 @@ def main() -> None:
         for k, label in enumerate(kinds):
             line(f"  stencil: {label}", both, kind == k)
         line("  peak at impact, both kinds", both, at_impact & (kind == 2))
+        hybrid = {k: np.where(kind == 2, both[k], err[k]) for k in err}
+        line("  per line on mixed stencils only", hybrid)
     by_axis(tables, args.points, rng)
     if args.refine:
         fine = refined_table(*args.refine, Path("."))
