@@ -14,7 +14,8 @@ from numba import njit
 from ...core.model import burst_pressure_ratio, retardation
 from ...solver import Solution, Status
 from ...solver.trusted import bag_solver, solve_many_trusted
-from ..coords import log_q_of
+from ..coords import axis_coordinate, log_q_of
+from ..grid import AXES
 from ..interpolation import Source
 from .results import _XI_STEP
 
@@ -181,9 +182,6 @@ def _table_only(
 def _points(tables: Tables, xi: np.ndarray, R: np.ndarray) -> np.ndarray:
     """The lookup's transformed points (n, 5) with their first two columns, ``xi``
     and R's axis coordinate, filled."""
-    from ..coords import axis_coordinate
-    from ..grid import AXES
-
     U = np.empty((xi.size, len(AXES)))
     U[:, 0] = xi.ravel()
     U[:, 1] = axis_coordinate(tables.grid, "R", R.ravel())
@@ -195,9 +193,6 @@ def _table_only_at(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """:func:`_table_only` at points from :func:`_points` (their last three columns
     are filled here), as arrays of ``shape``."""
-    from ..coords import axis_coordinate
-    from ..grid import AXES
-
     for j, (name, x) in enumerate(zip(AXES[2:], (S, k, burst_psi), strict=True), start=2):
         U[:, j] = axis_coordinate(tables.grid, name, x)
     log_qb = np.empty(U.shape[0])
