@@ -7,12 +7,11 @@ N in the chart range (3-25 g) is compared with ``solve_many`` at the same point.
 
 * The target (issue "The chart database accurate on its own"): the lookup tolerance on
   the 99th percentile and twice it on the largest error (90 x 90 points per plane). Met
-  at S = 10 and 25; the other planes are strict expected failures with their measured
-  figures, so that the test reports when they start to pass.
-* What the table achieves today, as a guard against a worse table or check: the 99th
-  percentile within twice the tolerance on every plane. (Before the check covered the
-  chart range, the 99th percentile in N was 2.0 % at S = 7.26, 2.9 % with k = 0.25 and
-  2.5 % with a 5 psi patch at S = 4.1.)
+  on every plane since the lookup reads stencils that mix kinds of line line by line
+  (:func:`airbag_tables.table.interpolation._per_line`); before, it was missed at
+  S = 7.26 (N p99 0.92 %), 2.2 (0.60 %), 7.26 with k = 0.25 (0.77 %) and 4.1 with a
+  5 psi patch (0.52 %).
+* A guard with a wider margin: the 99th percentile within twice the tolerance.
 """
 
 from __future__ import annotations
@@ -26,21 +25,10 @@ from airbag_tables import Status, open_tables, solve_many
 from airbag_tables.core.limits import CHART_N_RANGE, LOOKUP_TOLERANCE
 from airbag_tables.output.charts import data_chart_values
 
-
-def _missed(reason: str):
-    return pytest.mark.xfail(strict=True, reason=f"measured: {reason}")
-
-
 #: (S, k, burst_psi): the issue's off-node loadings on the basic chart, and the study's
 #: extensible-fabric and 5 psi patch charts at an off-node loading.
 PLANES = [(7.26, 0.0, 0.0), (2.2, 0.0, 0.0), (10.0, 0.0, 0.0), (25.0, 0.0, 0.0),
           (7.26, 0.25, 0.0), (4.1, 0.0, 5.0)]  # fmt: skip
-TARGET_MISSED = {
-    (7.26, 0.0, 0.0): "N p99 0.92 %, max 1.07 %",
-    (2.2, 0.0, 0.0): "N p99 0.60 %, max 1.03 %",
-    (7.26, 0.25, 0.0): "N p99 0.77 %, max 1.67 %",
-    (4.1, 0.0, 5.0): "N p99 0.52 %, T1 max 0.021",
-}
 
 
 @pytest.fixture(scope="module")
@@ -70,11 +58,7 @@ def _chart_errors(tables, S: float, k: float, burst_psi: float) -> dict[str, np.
     }
 
 
-@pytest.mark.parametrize(
-    ("S", "k", "burst_psi"),
-    [pytest.param(*p, marks=_missed(TARGET_MISSED[p])) if p in TARGET_MISSED else p
-     for p in PLANES],
-)  # fmt: skip
+@pytest.mark.parametrize(("S", "k", "burst_psi"), PLANES)
 def test_data_chart_values_meet_the_tolerance(tables, S, k, burst_psi) -> None:
     for name, e in _chart_errors(tables, S, k, burst_psi).items():
         tol = LOOKUP_TOLERANCE[name]

@@ -16,7 +16,7 @@ import math
 import numpy as np
 import pytest
 
-from airbag_tables import Branch, Candidate, Inversion, open_tables, solve, solve_many
+from airbag_tables import Branch, Candidate, Inversion, Source, open_tables, solve, solve_many
 from airbag_tables.cli import main
 from airbag_tables.core.limits import USEFUL
 from airbag_tables.core.model import burst_pressure_ratio, retardation
@@ -547,8 +547,14 @@ def test_brentq_takes_scipys_steps() -> None:
 
 def test_the_plane_is_the_lookup_at_its_orifices(tables) -> None:
     """The inversion's plane (the lookup placed by each row's span fraction, in one
-    compiled call) against the public table-only lookup at the plane's own orifices,
-    over planes whose bounce line lies inside the table and below its smallest Q."""
+    compiled call) against the table-only lookup at the plane's own orifices, over
+    planes whose bounce line lies inside the table and below its smallest Q. The plane
+    reads every point in the common xi of its row (its points are on that row's xi
+    nodes; every answer is confirmed by a direct solve), so the reference is the
+    lookup's common-xi read (``per_line=False``), also on stencils that mix kinds of
+    line; elsewhere that is the public lookup itself (tests/test_tables.py)."""
+    from airbag_tables.table.coords import axis_coordinate
+    from airbag_tables.table.grid import AXES
     from airbag_tables.table.inversion.plane import _plane
 
     rng = np.random.default_rng(11)
@@ -558,13 +564,17 @@ def test_the_plane_is_the_lookup_at_its_orifices(tables) -> None:
         k, b = float(rng.choice([0.0, rng.uniform(0, 0.5)])), float(rng.uniform(0, 10))
         p = _plane(tables, S, k, b)
         R = np.broadcast_to(p.R[:, None], p.lq.shape)
-        ref = tables.lookup(np.exp(p.lq), R, S, k, b, refine=False)
+        bags = dict(zip(AXES, np.broadcast_arrays(np.exp(p.lq), R, S, k, b), strict=True))
+        U = np.stack([axis_coordinate(tables.grid, a, bags[a].ravel()) for a in AXES], -1)
+        U[:, 0] = p.lq.ravel()  # exactly the plane's orifices
+        ref, source = tables._interpolate(U, parallel=False, per_line=False)
+        ref_valid = (source <= Source.SOLVED).reshape(p.lq.shape)
         qb = tables.bounce_line(p.R, S, k, b)
         low_rows += int(np.sum(qb < tables.range("Q")[0]))
         valid = np.isfinite(p.N)
-        np.testing.assert_array_equal(valid, ref.valid & np.isfinite(qb)[:, None])
-        for name in ("N", "sigma", "T1"):
+        np.testing.assert_array_equal(valid, ref_valid & np.isfinite(qb)[:, None])
+        for j, name in enumerate(("N", "sigma", "T1")):
             np.testing.assert_allclose(
-                getattr(p, name)[valid], getattr(ref, name)[valid], rtol=1e-9
+                getattr(p, name)[valid], ref[:, j].reshape(p.lq.shape)[valid], rtol=1e-9
             )
     assert low_rows > 0  # the rows that start at the table's smallest Q were covered

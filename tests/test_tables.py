@@ -93,12 +93,6 @@ def test_lookup_accuracy_against_direct_solves(default_errors) -> None:
     assert 0.2 < solved.mean() < 0.5  # README: 39 % of useful bags are solved
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="measured: over the interpolated points alone the p99 in N is 0.51 % at this "
-    "sample (the tolerance is 0.5 %); the table alone is not yet accurate enough (issue "
-    "'The chart database accurate on its own')",
-)
 def test_interpolated_points_alone_meet_the_tolerance(default_errors) -> None:
     # The percentile over the points the lookup interpolates: the solved ones have no
     # error at all and would flatter it.
@@ -280,3 +274,32 @@ def test_chart_range_lies_in_checked_cells(tables) -> None:
     has = cells[:, 0] >= 0
     assert has.mean() > 0.98
     assert np.count_nonzero(grade[tuple(cells[has].T)] == GRADE_UNCHECKED) == 0
+
+
+def test_mixed_stencils_are_read_line_by_line(tables) -> None:
+    # Where the (R, S, k, eta) stencil mixes lines with a bounce line and lines on which
+    # every orifice lands, the lookup reads each line at the point's own orifice (in
+    # that line's xi) instead of at one common xi, which is a different orifice on each
+    # kind of line. Against direct solves on 800 random one-stroke landings with
+    # 3-25 g, table only: the points read line by line are a good share, their N error
+    # is well below the common-xi read's (measured: 32 % of them, p99 6.1 -> 2.8 %), and every other
+    # point is read exactly as before.
+    from airbag_tables.table.coords import axis_coordinate
+
+    from .sampling import region_sample
+
+    pts = region_sample(tables, 800, seed=23, region="landed")
+    U = np.stack([axis_coordinate(tables.grid, a, pts[a]) for a in AXES], axis=-1)
+    lines, src = tables._interpolate(np.ascontiguousarray(U), parallel=False)
+    common, src_c = tables._interpolate(np.ascontiguousarray(U), parallel=False, per_line=False)
+    np.testing.assert_array_equal(src, src_c)
+    sol = solve_many(*(pts[a] for a in AXES))
+    with np.errstate(invalid="ignore"):
+        mixed = np.isfinite(common[:, 0]) & np.any(lines != common, axis=1)
+        err_lines = np.abs(lines[mixed, 0] / sol.N[mixed] - 1)
+        err_common = np.abs(common[mixed, 0] / sol.N[mixed] - 1)
+    assert mixed.mean() > 0.2
+    assert np.percentile(err_lines, 99) < 0.035
+    assert np.percentile(err_lines, 99) < 0.5 * np.percentile(err_common, 99)
+    same = np.isfinite(common[:, 0]) & ~mixed
+    np.testing.assert_array_equal(lines[same], common[same])

@@ -271,6 +271,91 @@ def _interp_range(values, ok, nodes, U, out, source, p0, p1, scratch):
 
 
 @njit(cache=True)
+def _per_line(values, nodes, lines_lqb, lq, log_q_span, V, scratch, wx):
+    """The landed side at log Q ``lq`` read line by line, where the stencil mixes kinds.
+
+    The stencil over (R, S, k, eta) is the centred one of :func:`_interp_range` (the
+    node alone on a node). When it mixes lines with a bounce line and lines on which
+    every orifice of the table lands (``lines_lqb`` at the table's smallest Q), one
+    common xi is a different orifice on each kind of line: there each line is read at
+    the point's own orifice in its own xi (0 beyond its bounce line), and the lines are
+    summed with the stencil's weights into ``scratch``'s sums. Returns False (the
+    caller interpolates in the common xi) where the stencil is of one kind, a line has
+    no bounce line value, or a cell is not usable. Measured on 4,000 random one-stroke
+    landings (README, "Lookup accuracy and speed"): N p99 4.9 -> 2.1 % table only.
+    """
+    w, first, cnt, _, acc, _ = scratch
+    for ax in range(1, 5):
+        nd = nodes[ax]
+        n = nd.shape[0]
+        u = V[0, ax]
+        j = 0 if n == 1 else _interval(u, nd)
+        near = _ON_NODE * (nd[n - 1] - nd[0])
+        if n == 1 or abs(u - nd[j]) <= near:
+            first[ax], cnt[ax] = j, 1
+            w[ax, 0] = 1.0
+        elif abs(u - nd[j + 1]) <= near:
+            first[ax], cnt[ax] = j + 1, 1
+            w[ax, 0] = 1.0
+        elif n < 4:
+            return False
+        else:
+            first[ax], cnt[ax] = max(0, min(j - 1, n - 4)), 4
+            _lagrange(u, nd, first[ax], 4, w[ax])
+    floor = bounce = False
+    for a in range(cnt[1]):
+        for b in range(cnt[2]):
+            for c in range(cnt[3]):
+                for d in range(cnt[4]):
+                    lqb = lines_lqb[first[1] + a, first[2] + b, first[3] + c, first[4] + d]
+                    if not np.isfinite(lqb):
+                        return False
+                    if lqb <= log_q_span[0]:
+                        floor = True
+                    else:
+                        bounce = True
+    if not (floor and bounce):
+        return False
+    xn = nodes[0]
+    nx = xn.shape[0]
+    nq = values.shape[5]
+    for q in range(nq):
+        acc[q] = 0.0
+    for a in range(cnt[1]):
+        ia = first[1] + a
+        for b in range(cnt[2]):
+            ib = first[2] + b
+            wab = w[1, a] * w[2, b]
+            for c in range(cnt[3]):
+                ic = first[3] + c
+                wabc = wab * w[3, c]
+                for d in range(cnt[4]):
+                    id_ = first[4] + d
+                    wl = wabc * w[4, d]
+                    lqb = lines_lqb[ia, ib, ic, id_]
+                    xi = min(max(xi_of(lq, lqb, log_q_span[1]), 0.0), 1.0)
+                    j = _interval(xi, xn)
+                    if abs(xi - xn[j]) <= _ON_NODE:
+                        x0, mx = j, 1
+                        wx[0] = 1.0
+                    elif j + 1 < nx and abs(xi - xn[j + 1]) <= _ON_NODE:
+                        x0, mx = j + 1, 1
+                        wx[0] = 1.0
+                    else:
+                        x0, mx = max(0, min(j - 1, nx - 4)), 4
+                        _lagrange(xi, xn, x0, 4, wx)
+                    for e in range(mx):
+                        row = values[x0 + e, ia, ib, ic, id_]
+                        we = wl * wx[e]
+                        for q in range(nq):
+                            acc[q] += we * row[q]
+    for q in range(nq):  # noqa: SIM110 (a loop: numba compiles no generators here)
+        if not np.isfinite(acc[q]):
+            return False
+    return True
+
+
+@njit(cache=True)
 def _scratch():
     """Work arrays of :func:`_interp_range` (weights, stencil starts and sizes, ...)."""
     return (
@@ -285,14 +370,18 @@ def _scratch():
 
 @njit(cache=True)
 def _pipeline_range(
-    bt, qb, land, grade, skip_rough, b_max, log_q_span, log_sk, span_given, U, out, source,
-    log_qb, p0, p1,
+    bt, qb, land, grade, lines_lqb, skip_rough, per_line, b_max, log_q_span, log_sk,
+    span_given, U, out, source, log_qb, p0, p1,
 ):  # fmt: skip
     """The three lookup stages for points ``p0:p1`` of ``U`` (log Q, log R, log S, k, burst).
 
     ``bt``, ``qb``, ``land`` are (values, ok, nodes) of the burst threshold, the bounce
     line and the landed-side table; ``grade`` the landed-side cells' ``lookup_grade``.
-    ``skip_rough``: leave points in rough cells NaN (they will be solved). Codes as
+    ``lines_lqb`` holds log Q of the stored bounce line of every (R, S, k, eta) line
+    (the table's smallest Q where every orifice lands; NaN for none); with ``per_line``
+    a point whose stencil mixes those kinds of line is read line by line
+    (:func:`_per_line`; not with ``span_given``, whose points are on the xi nodes of
+    their own line). ``skip_rough``: leave points in rough cells NaN (they will be solved). Codes as
     :class:`Source`. ``log_qb`` receives log Q of the bounce line at each
     point's (R, S, k, burst) (NaN if none). ``log_sk`` says whether the S and k columns
     of ``U`` are logarithms; ``log_q_span`` holds log Q of the table's smallest and
@@ -309,6 +398,7 @@ def _pipeline_range(
     V = np.empty((1, 5))
     o1 = np.empty((1, 1))
     s1 = np.empty(1, dtype=np.int8)
+    wx = np.empty(4)
     # the landed stage runs once over the points that reach it, after the loop: one
     # call instead of one a point (measured on the inversion's plane of 290 points:
     # 275 -> 190 us, the same numbers)
@@ -375,6 +465,14 @@ def _pipeline_range(
                 out[p, q] = np.nan
             source[p] = _ROUGH
             continue
+        if (
+            per_line
+            and not span_given
+            and _per_line(land[0], land[2], lines_lqb, U[p, 0], log_q_span, V, scratch, wx)
+        ):
+            from_smooth_row(scratch[4], N_burst, out, p)
+            source[p] = _ROUGH if rough else max(line_code, _CUBIC)
+            continue
         for j in range(5):
             VL[m, j] = V[0, j]
         at[m], codes[m], rough_at[m], N_burst_at[m] = p, line_code, rough, N_burst
@@ -402,7 +500,7 @@ _CHUNK = 4096
 def _pipeline_parallel(
     bt_v, bt_ok, b0, b1, b2, b3, b4,
     qb_v, qb_ok, q0, q1, q2, q3, q4,
-    la_v, la_ok, l0, l1, l2, l3, l4, grade, skip_rough,
+    la_v, la_ok, l0, l1, l2, l3, l4, grade, lines_lqb, skip_rough, per_line,
     b_max, log_q_span, log_sk, span_given, U, out, source, log_qb,
 ):  # fmt: skip
     # arrays one by one: numba's parallel loops take no nested tuples of arrays
@@ -413,8 +511,8 @@ def _pipeline_parallel(
             (bt_v, bt_ok, (b0, b1, b2, b3, b4)),
             (qb_v, qb_ok, (q0, q1, q2, q3, q4)),
             (la_v, la_ok, (l0, l1, l2, l3, l4)),
-            grade, skip_rough, b_max, log_q_span, log_sk, span_given, U, out, source, log_qb,
-            c * _CHUNK,
+            grade, lines_lqb, skip_rough, per_line, b_max, log_q_span, log_sk, span_given,
+            U, out, source, log_qb, c * _CHUNK,
             min(n, (c + 1) * _CHUNK),
         )  # fmt: skip
 

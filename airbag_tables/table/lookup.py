@@ -167,6 +167,8 @@ class Tables:
         # stage 1: log Q of the bounce line over (R, S, k, eta), a dummy first axis
         lqb = np.log(np.asarray(arrays["Q_bounce"], dtype=np.float64))
         self._qb = stage(lqb[None, ..., None], dummy, R_nodes, S_nodes, k_nodes, eta_nodes)
+        # each line's own bounce line, for the per-line read of mixed stencils
+        self._line_lqb = np.ascontiguousarray(lqb)
         # stage 2: the landed side over (xi, R, S, k, eta); only one-stroke landings
         # count. Packed one xi node at a time, so that the float64 intermediates stay
         # small (the same numbers as packing it whole)
@@ -389,6 +391,7 @@ class Tables:
         log_qb: np.ndarray | None = None,
         skip_rough: bool = False,
         span_given: bool = False,
+        per_line: bool = True,
     ) -> tuple[np.ndarray, np.ndarray]:
         """All stages at transformed points ``U`` (n, 5): log Q, log R, log S, k, burst.
 
@@ -396,7 +399,9 @@ class Tables:
         caller that solves them. With ``span_given`` the first column is the fraction
         of each line's landed span inside the table instead of log Q
         (:func:`.interpolation._pipeline_range`; ``log_qb`` receives each point's
-        bounce line).
+        bounce line). ``per_line=False`` reads every point in the common xi of its
+        interpolated bounce line, also where the stencil mixes kinds of line
+        (:func:`.interpolation._per_line`).
         """
         n = U.shape[0]
         out = np.empty((n, len(LOOKUP_VARS)))
@@ -406,9 +411,10 @@ class Tables:
         rest = (self._b_max, span, self._log_sk, span_given, U, out, source, log_qb)
         if parallel and n >= 2 * _CHUNK:
             flat = [x for v, ok, nodes in (self._bt, self._qb, self._land) for x in (v, ok, *nodes)]
-            _pipeline_parallel(*flat, self._grade, skip_rough, *rest)
+            _pipeline_parallel(*flat, self._grade, self._line_lqb, skip_rough, per_line, *rest)
         else:
-            _pipeline_range(self._bt, self._qb, self._land, self._grade, skip_rough, *rest, 0, n)
+            stages = (self._bt, self._qb, self._land, self._grade, self._line_lqb)
+            _pipeline_range(*stages, skip_rough, per_line, *rest, 0, n)
         return out, source
 
     def _lookup_scalar(self, *values: float, refine: bool) -> Lookup | None:
