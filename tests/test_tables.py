@@ -123,32 +123,52 @@ def test_table_only_lookup_accuracy(tables) -> None:
 
 
 def test_cell_grades_are_the_midpoint_errors(tables) -> None:
-    # The stored grade of a cell against an independent solve at its midpoint.
+    # The stored grade of a cell against independent solves at its check points: its
+    # midpoint, and on the k = 0 and no-patch faces the face's midpoint too (the grade
+    # is the largest error over them). Cells picked among those on the k = 0 face and
+    # among the rest.
     cells, points = cell_midpoints(tables)
     grade = tables.dataset["lookup_grade"].values
     assert grade.shape == tables.cell_shape
+    key = np.ravel_multi_index(tuple(cells.T), tables.cell_shape)
     rng = np.random.default_rng(3)
-    pick = rng.choice(len(cells), 400, replace=False)
-    g = grade[tuple(cells[pick].T)]
-    mid = {a: points[a][pick] for a in AXES}
-    sel = np.isfinite(mid["Q"]) & (g < 250) & (mid["Q"] >= tables.range("Q")[0])
-    assert sel.sum() > 200
-    look = tables.lookup(*(mid[a][sel] for a in AXES), refine=False)
+    unique = np.unique(key)
+    on_k0 = np.unravel_index(unique, tables.cell_shape)[3] == 0
+    pick = np.concatenate(
+        [
+            rng.choice(unique[on_k0], 150, replace=False),
+            rng.choice(unique[~on_k0], 150, replace=False),
+        ]
+    )
     tol = LOOKUP_TOLERANCE
-    ratio = []
-    for i, p in enumerate(np.flatnonzero(sel)):
-        sol = solve(
-            mid["Q"][p], mid["R"][p], mid["S"][p], k=mid["k"][p], burst_psi=mid["burst_psi"][p]
-        )
-        ratio.append(
-            max(
-                abs(look.N[i] / sol.N - 1) / tol["N"],
-                abs(look.sigma[i] - sol.sigma) / tol["sigma"],
-                abs(look.T1[i] - sol.T1) / tol["T1"],
+    checked, faces = 0, 0
+    for cell in pick:
+        rows = np.flatnonzero(key == cell)
+        g = grade.flat[cell]
+        bags = {a: points[a][rows] for a in AXES}
+        if not (g < 250 and np.all(np.isfinite(bags["Q"]))):
+            continue
+        if np.any(bags["Q"] < tables.range("Q")[0]):
+            continue
+        look = tables.lookup(*(bags[a] for a in AXES), refine=False)
+        ratio = []
+        for i in range(rows.size):
+            sol = solve(
+                bags["Q"][i], bags["R"][i], bags["S"][i], k=bags["k"][i],
+                burst_psi=bags["burst_psi"][i],
+            )  # fmt: skip
+            ratio.append(
+                max(
+                    abs(look.N[i] / sol.N - 1) / tol["N"],
+                    abs(look.sigma[i] - sol.sigma) / tol["sigma"],
+                    abs(look.T1[i] - sol.T1) / tol["T1"],
+                )
             )
-        )
-    expected = np.ceil(GRADE_SCALE * np.array(ratio))
-    np.testing.assert_allclose(g[sel], expected, atol=1)
+        assert abs(g - np.ceil(GRADE_SCALE * max(ratio))) <= 1, (cell, g, ratio)
+        checked += 1
+        faces += rows.size > 1
+    assert checked > 150
+    assert faces > 60
     # cells far from the useful region are not checked, and none is beyond the codes
     assert np.any(grade == GRADE_UNCHECKED)
     assert np.all((grade <= 250) | (grade >= GRADE_UNCHECKED))

@@ -79,8 +79,8 @@ class BuildSummary:
             f"file size  {self.file_size / 1e6:.1f} MB",
             f"memory     {self.peak_memory_mb:.0f} MB peak (this process)",
             "status     " + ", ".join(f"{k} {v}" for k, v in self.status_counts.items()),
-            f"checked    {self.checked_cells} lookup cells at their midpoints, "
-            f"{self.rough_cells} rough (solved directly by a lookup)",
+            f"checked    {self.checked_cells} lookup cells at their midpoints (and k = 0, "
+            f"no-patch faces), {self.rough_cells} rough (solved directly by a lookup)",
         ]
         return "\n".join(lines)
 

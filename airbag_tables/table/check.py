@@ -3,14 +3,16 @@
 Every landed-side cell that a data chart draws (a corner with N in
 :data:`airbag_tables.core.limits.CHART_N_RANGE` widened by :data:`CHECK_MARGIN_N`; the
 study's useful region lies inside) is solved directly at its midpoint, in the lookup's
-own coordinates, where interpolation error peaks; its ``lookup_grade`` is the lookup's
-error there over the tolerance (:data:`airbag_tables.core.limits.LOOKUP_TOLERANCE`),
+own coordinates, where interpolation error peaks (a cell on the k = 0 or no-patch face
+also at that face's midpoint); its ``lookup_grade`` is the lookup's largest error there
+over the tolerance (:data:`airbag_tables.core.limits.LOOKUP_TOLERANCE`),
 times ``GRADE_SCALE``. A lookup solves the points of cells graded rough
 (:func:`.interpolation.rough_grade`).
 """
 
 from __future__ import annotations
 
+import itertools
 from pathlib import Path
 from typing import Any
 
@@ -30,14 +32,25 @@ from .schema import GRADE_FAILED, GRADE_SCALE, GRADE_UNCHECKED
 CHECK_MARGIN_N: float = 1.0
 
 
+#: Axes of the landed-side table (k, eta) whose first node, 0, is a plane lookups sit
+#: on exactly: inextensible fabric (the basic theory) and no patch. A lookup there
+#: interpolates over the other axes alone, so a cell on such a plane is also checked at
+#: its face's midpoint (and at its edge's, on both). Without it the k = 0 plane at
+#: S = 2.2 was graded by its cells' midpoints at k = 0.0625 alone: 7.5 % of a data
+#: chart's points solved, N p99 0.89 % (tests/test_chart_accuracy.py).
+FACE_AXES: tuple[int, ...] = (3, 4)
+
+
 def cell_midpoints(tables: Tables) -> tuple[np.ndarray, dict[str, np.ndarray]]:
-    """The landed-side cells a data chart draws, and the bag at each midpoint.
+    """The landed-side cells a data chart draws, and the bags at which they are checked.
 
     A cell is checked when one of its corners has N in the chart range widened by
-    :data:`CHECK_MARGIN_N`. Its midpoint is the middle of the cell
+    :data:`CHECK_MARGIN_N`. It is checked at its midpoint, the middle of the cell
     in the lookup's coordinates (xi, log R, log S, k, eta), where the error of
-    interpolation is largest, mapped to a bag through the table's own bounce line
-    and burst threshold, as a lookup maps it back.
+    interpolation is largest, and, for a cell on the k = 0 or no-patch face
+    (:data:`FACE_AXES`), at the middle of that face (and of their common edge) too.
+    Each is mapped to a bag through the table's own bounce line and burst threshold,
+    as a lookup maps it back.
 
     Parameters
     ----------
@@ -47,7 +60,8 @@ def cell_midpoints(tables: Tables) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     Returns
     -------
     cells : ndarray of int64, shape (m, 5)
-        Cell indices along (xi, R, S, k, eta).
+        Cell indices along (xi, R, S, k, eta) of each point (a cell on a face
+        appears once more for each face point).
     points : dict of str to ndarray
         ``Q``, ``R``, ``S``, ``k``, ``burst_psi`` of the midpoints, [-] and [psi];
         Q is NaN where the table has no bounce line there.
@@ -68,7 +82,17 @@ def cell_midpoints(tables: Tables) -> tuple[np.ndarray, dict[str, np.ndarray]]:
         nd = nodes[ax]
         i = cells[:, ax]
         W[:, ax] = nd[i] if len(nd) == 1 else 0.5 * (nd[i] + nd[i + 1])
-    return cells, bags_at(tables, W)
+    # the cells on the planes where lookups sit on a node, at their face's midpoint too
+    cells_all, W_all = [cells], [W]
+    on_face = [ax for ax in FACE_AXES if len(nodes[ax]) > 1 and nodes[ax][0] == 0.0]
+    for n_faces in range(1, len(on_face) + 1):
+        for faces in itertools.combinations(on_face, n_faces):
+            sel = np.all(cells[:, list(faces)] == 0, axis=1)
+            Wf = W[sel].copy()
+            Wf[:, list(faces)] = 0.0
+            cells_all.append(cells[sel])
+            W_all.append(Wf)
+    return np.concatenate(cells_all), bags_at(tables, np.concatenate(W_all))
 
 
 def bags_at(tables: Tables, W: np.ndarray) -> dict[str, np.ndarray]:
@@ -96,10 +120,10 @@ def bags_at(tables: Tables, W: np.ndarray) -> dict[str, np.ndarray]:
     V[:, 0] = 0.0
     V[:, 4] = 0.0
     bt, qb = st.burst_threshold, st.bounce_line
-    _stage_parallel(bt[0], bt[1], *bt[2], V, out, src)
+    _stage_parallel(bt[0], bt[1], *bt[2], V, out, src, st.k_map)
     cap = burst_cap(np.exp(out[:, 0]), st.b_max)
     V[:, 4] = W[:, 4]
-    _stage_parallel(qb[0], qb[1], *qb[2], V, out, src)
+    _stage_parallel(qb[0], qb[1], *qb[2], V, out, src, st.k_map)
     log_qb = np.where(src == Source.INVALID, np.nan, out[:, 0])
     return {
         "Q": np.exp(log_q_of(W[:, 0], log_qb, st.log_q_max)),
@@ -116,7 +140,8 @@ def grade_cells(
     points: dict[str, np.ndarray],
     solved: dict[str, np.ndarray],
 ) -> np.ndarray:
-    """``lookup_grade`` of every landed-side cell from direct solves at midpoints.
+    """``lookup_grade`` of every landed-side cell from direct solves at its check
+    points (the largest of a cell's points).
 
     Parameters
     ----------
@@ -157,7 +182,15 @@ def grade_cells(
     g_idx[both] = np.minimum(np.ceil(GRADE_SCALE * ratio[both]), 250).astype(np.uint8)
     g_idx[~look.valid & ~one_stroke] = 0  # both say: no one-stroke landing here
     g[idx] = g_idx
-    grade[tuple(cells.T)] = g
+    # a face point outside the table (no bounce line there, or Q beyond its range) is
+    # where no lookup lands: it does not count (a midpoint's, as before, fails the cell)
+    key = np.ravel_multi_index(tuple(cells.T), tables.cell_shape)
+    face = np.ones(len(cells), dtype=bool)
+    face[np.unique(key, return_index=True)[1]] = False  # each cell's first: its midpoint
+    g[face & ~inside] = 0
+    at = tuple(cells.T)
+    grade[at] = 0
+    np.maximum.at(grade, at, g)
     return grade
 
 

@@ -3,7 +3,9 @@
 * The packed quantities and their interpolation coordinates: N, sigma, T1, E_res <->
   log(N + 1), sigma^2, log(T1), E_res (:func:`to_smooth`, :func:`from_smooth_row`,
   :func:`from_smooth`).
-* An axis value and its coordinate: log for log-scaled axes (:func:`axis_coordinate`).
+* An axis value and its coordinate: log for log-scaled axes (:func:`axis_coordinate`);
+  along k, the interpolation weights are those of ``log(1 + c k)``, ``c = K_LOAD / S``
+  (:func:`k_stretch`).
 * The landed-side orifice coordinate ``xi = log(Q/Q_b) / log(Q_max/Q_b)`` of the bounce
   line ``Q_b``, and back (:func:`xi_of`, :func:`log_q_of`).
 * The burst coordinate ``eta = burst / min(b*, b_max)`` of the burst threshold ``b*``
@@ -106,6 +108,40 @@ def landed_values(arrays: Mapping[str, Any], i: int) -> np.ndarray:
 def axis_coordinate(grid: Any, name: str, x: np.ndarray) -> np.ndarray:
     """The lookup's coordinate of axis ``name``: ``log x`` on a log axis, else ``x``."""
     return np.log(x) if grid.axis(name).scale == "log" else np.asarray(x, dtype=np.float64)
+
+
+#: The lookup's interpolation coordinate along the fabric's extensibility k is
+#: ``log(1 + c k)`` with ``c = K_LOAD / S`` (:func:`k_stretch`). The fabric law
+#: ``g(P) = 1 + k (P - 1)`` (SPEC section 8, eqs. 1g, 2g) acts through ``k (P - 1)``, and
+#: the bag's gauge pressure at the peak goes as ``(N + 1) / S``: where a heavy load
+#: (small S) bottoms at several atmospheres gauge, N falls steeply over the first
+#: tenth of k and a cubic in k itself rings. Measured along k on the table's five k
+#: nodes (1,085 random one-stroke landings with 3-25 g, interpolated in k alone), N p99
+#: by kind of line: every orifice lands 2.20 -> 0.32 %, a bounce line 0.15 -> 0.15 %,
+#: mixed 1.39 -> 0.43 %. In the lookup (4,000 random landings, table only, with the
+#: per-line read): N p99 2.12 -> 1.47 %; K_LOAD 24, 32, 64: 1.52, 1.51, 1.61 %; ``c``
+#: going as S^-0.5, S^-1.4 or S^-2 instead of 1/S: no better (1.48-1.60 %).
+K_LOAD: float = 48.0
+
+
+def k_map_of(grid: Any) -> np.ndarray:
+    """``[K_LOAD, 1 if S is log-scaled]`` for :func:`k_stretch`, or zeros (plain k)
+    where the grid's k axis is log-scaled or has one node."""
+    k, s = grid.axis("k"), grid.axis("S")
+    if k.scale == "log" or len(k.values) < 2:
+        return np.zeros(2)
+    return np.array([K_LOAD, 1.0 if s.scale == "log" else 0.0])
+
+
+@njit(cache=True)
+def k_stretch(s_coord, k_map):
+    """``c = K_LOAD / S`` [-] of a point's k coordinate ``log(1 + c k)`` (0: plain k),
+    from its S coordinate ``s_coord`` (log S on a log-scaled S axis) and
+    :func:`k_map_of`."""
+    if k_map[0] == 0.0:
+        return 0.0
+    S = math.exp(s_coord) if k_map[1] != 0.0 else s_coord
+    return k_map[0] / S
 
 
 @njit(cache=True)

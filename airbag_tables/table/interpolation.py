@@ -21,7 +21,15 @@ from numba import njit, prange
 
 from ..core.model import burst_pressure_ratio, retardation
 from ..core.threads import serialised
-from .coords import LOOKUP_VARS, burst_cap, eta_of, from_smooth_row, log_q_of, xi_of
+from .coords import (
+    LOOKUP_VARS,
+    burst_cap,
+    eta_of,
+    from_smooth_row,
+    k_stretch,
+    log_q_of,
+    xi_of,
+)
 from .schema import GRADE_SCALE, GRADE_UNCHECKED
 
 
@@ -134,6 +142,28 @@ def _lagrange(u, nodes, start, m, w):
 
 
 @njit(cache=True)
+def _lagrange_k(u, nodes, start, m, w, c):
+    """:func:`_lagrange` along k in the coordinate ``log(1 + c k)`` (:func:`.k_stretch`;
+    ``c = 0``: in k itself)."""
+    if c == 0.0:
+        _lagrange(u, nodes, start, m, w)
+        return
+    x = math.log1p(c * u)
+    for j in range(m):
+        xj = math.log1p(c * nodes[start + j])
+        wj = 1.0
+        for i in range(m):
+            if i != j:
+                xi = math.log1p(c * nodes[start + i])
+                wj *= (x - xi) / (xj - xi)
+        w[j] = wj
+
+
+#: The k axis of every stage (its S axis is the one before).
+_K_AXIS: int = 3
+
+
+@njit(cache=True)
 def _line_ok(ok, lo, axis, start, m):
     """Usable cells on the ``m`` nodes from ``start`` along ``axis``, through every corner
     of the query's 2x2x2x2x2 box (the other axes at ``lo`` or ``lo + 1``)."""
@@ -204,8 +234,11 @@ def _accumulate(values, ok, first, cnt, w, acc, w32):
 
 
 @njit(cache=True)
-def _interp_range(values, ok, nodes, U, out, source, p0, p1, scratch):
+def _interp_range(values, ok, nodes, U, out, source, p0, p1, scratch, k_map):
     """Interpolate packed ``values[..., q]`` at transformed points ``U[p0:p1]``.
+
+    Along k the weights are those of the coordinate ``log(1 + c k)`` of
+    :func:`.k_stretch` (``k_map`` from :func:`.k_map_of`).
 
     Per point: the centred 4-point stencil on every axis (one node on an axis where the
     point lies on a node); if it touches an unusable
@@ -220,6 +253,7 @@ def _interp_range(values, ok, nodes, U, out, source, p0, p1, scratch):
             nd = nodes[ax]
             n = nd.shape[0]
             lo[ax] = 0 if n == 1 else _interval(U[p, ax], nd)
+        c_k = k_stretch(U[p, _K_AXIS - 1], k_map)
         done = False
         for attempt in range(3):
             all_cubic = True
@@ -257,7 +291,10 @@ def _interp_range(values, ok, nodes, U, out, source, p0, p1, scratch):
                 if m == 2:
                     all_cubic = False
                 first[ax], cnt[ax] = start, m
-                _lagrange(U[p, ax], nd, start, m, w[ax])
+                if ax == _K_AXIS:
+                    _lagrange_k(U[p, ax], nd, start, m, w[ax], c_k)
+                else:
+                    _lagrange(U[p, ax], nd, start, m, w[ax])
             if _accumulate(values, ok, first, cnt, w, acc, w32):
                 for q in range(nq):
                     out[p, q] = acc[q]
@@ -270,26 +307,84 @@ def _interp_range(values, ok, nodes, U, out, source, p0, p1, scratch):
             source[p] = _INVALID
 
 
-@njit(cache=True)
-def _per_line(values, nodes, lines_lqb, lq, log_q_span, V, scratch, wx):
-    """The landed side at log Q ``lq`` read line by line, where the stencil mixes kinds.
+#: Bins of :func:`xi_stencils`' index of the xi nodes: at least one bin per interval
+#: of the default grid's xi nodes (37, clustered as j^2 at the bounce line).
+_XI_BINS: int = 4096
 
-    The stencil over (R, S, k, eta) is the centred one of :func:`_interp_range` (the
-    node alone on a node). When it mixes lines with a bounce line and lines on which
-    every orifice of the table lands (``lines_lqb`` at the table's smallest Q), one
-    common xi is a different orifice on each kind of line: there each line is read at
-    the point's own orifice in its own xi (0 beyond its bounce line), and the lines are
-    summed with the stencil's weights into ``scratch``'s sums. Returns False (the
-    caller interpolates in the common xi) where the stencil is of one kind, a line has
-    no bounce line value, or a cell is not usable. Measured on 4,000 random one-stroke
-    landings (README, "Lookup accuracy and speed"): N p99 4.9 -> 2.1 % table only.
+
+def xi_stencils(xi_nodes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """What :func:`_per_line` needs to place a point on the xi nodes without a search
+    or a division: the interval of every bin of [0, 1] (``_XI_BINS`` bins) and the
+    inverse denominators of the 4-node Lagrange weights of every stencil start.
+
+    Parameters
+    ----------
+    xi_nodes : ndarray
+        The landed side's xi nodes, increasing from 0 to 1 (at least 4).
+
+    Returns
+    -------
+    index : ndarray of int64, shape (_XI_BINS + 1,)
+        The interval ``j`` (``xi_nodes[j] <= b / _XI_BINS``) of each bin's left edge.
+    inverse_denominators : ndarray, shape (len(xi_nodes) - 3, 4)
+        ``1 / prod_{i != j} (x[s + j] - x[s + i])`` for the stencil from node ``s``.
     """
-    w, first, cnt, _, acc, _ = scratch
+    x = np.asarray(xi_nodes, dtype=np.float64)
+    edges = np.arange(_XI_BINS + 1) / _XI_BINS
+    index = np.clip(np.searchsorted(x, edges, side="right") - 1, 0, x.size - 2)
+    inv = np.empty((x.size - 3, 4))
+    for s in range(x.size - 3):
+        for j in range(4):
+            inv[s, j] = 1.0 / np.prod([x[s + j] - x[s + i] for i in range(4) if i != j])
+    return index.astype(np.int64), inv
+
+
+def mixed_blocks(lines_lqb: np.ndarray, log_q_min: float) -> np.ndarray:
+    """True for every block of 4 x 4 x 4 x 4 lines (fewer along an axis of fewer nodes)
+    of the (R, S, k, eta) lines that holds both a line with a bounce line and one on
+    which every orifice of the table lands (its bounce line at ``log_q_min``): the
+    stencils :func:`_per_line` reads line by line lie in such blocks. Indexed by the
+    block's first line along each axis.
+
+    Parameters
+    ----------
+    lines_lqb : ndarray, shape (nR, nS, nk, n_eta)
+        log Q of each line's bounce line (NaN: none).
+    log_q_min : float
+        log Q of the table's smallest orifice.
+
+    Returns
+    -------
+    ndarray of bool, shape (max(nR - 3, 1), ...)
+    """
+    floor = lines_lqb <= log_q_min
+    bounce = lines_lqb > log_q_min  # NaN is neither
+    for ax in range(4):
+        m = min(4, floor.shape[ax])
+        view = np.lib.stride_tricks.sliding_window_view
+        floor = view(floor, m, axis=ax).any(axis=-1)
+        bounce = view(bounce, m, axis=ax).any(axis=-1)
+    return np.ascontiguousarray(floor & bounce)
+
+
+@njit(cache=True)
+def _mixed_stencil(nodes, lines, log_q_min, V, scratch, k_map):
+    """The centred stencil of :func:`_per_line` over (R, S, k, eta) in ``scratch``'s
+    weights, starts and counts; True where it mixes kinds of line (and every line has
+    a bounce line value)."""
+    lines_lqb, mixed, _, _ = lines
+    w, first, cnt, lo, _, _ = scratch
+    for ax in range(1, 5):
+        nd = nodes[ax]
+        lo[ax] = 0 if nd.shape[0] == 1 else _interval(V[0, ax], nd)
+        first[ax] = max(0, min(lo[ax] - 1, nd.shape[0] - 4))
+    if not mixed[first[1], first[2], first[3], first[4]]:  # most points: one look
+        return False
     for ax in range(1, 5):
         nd = nodes[ax]
         n = nd.shape[0]
         u = V[0, ax]
-        j = 0 if n == 1 else _interval(u, nd)
+        j = lo[ax]
         near = _ON_NODE * (nd[n - 1] - nd[0])
         if n == 1 or abs(u - nd[j]) <= near:
             first[ax], cnt[ax] = j, 1
@@ -301,7 +396,10 @@ def _per_line(values, nodes, lines_lqb, lq, log_q_span, V, scratch, wx):
             return False
         else:
             first[ax], cnt[ax] = max(0, min(j - 1, n - 4)), 4
-            _lagrange(u, nd, first[ax], 4, w[ax])
+            if ax == _K_AXIS:
+                _lagrange_k(u, nd, first[ax], 4, w[ax], k_stretch(V[0, _K_AXIS - 1], k_map))
+            else:
+                _lagrange(u, nd, first[ax], 4, w[ax])
     floor = bounce = False
     for a in range(cnt[1]):
         for b in range(cnt[2]):
@@ -310,17 +408,40 @@ def _per_line(values, nodes, lines_lqb, lq, log_q_span, V, scratch, wx):
                     lqb = lines_lqb[first[1] + a, first[2] + b, first[3] + c, first[4] + d]
                     if not np.isfinite(lqb):
                         return False
-                    if lqb <= log_q_span[0]:
+                    if lqb <= log_q_min:
                         floor = True
                     else:
                         bounce = True
-    if not (floor and bounce):
+    return floor and bounce
+
+
+@njit(cache=True, fastmath={"contract", "reassoc", "arcp"})
+def _per_line(values, nodes, lines, lq, log_q_span, V, scratch, k_map):
+    """The landed side at log Q ``lq`` read line by line, where the stencil mixes kinds.
+
+    The stencil over (R, S, k, eta) is the centred one of :func:`_interp_range` (the
+    node alone on a node). When it mixes lines with a bounce line and lines on which
+    every orifice of the table lands (their stored bounce line ``lines[0]`` is the
+    table's smallest Q; ``lines[1]`` from :func:`mixed_blocks` says at one look where
+    the stencil may mix them), one common xi is a different orifice on each kind of line:
+    there each line is read at the point's own orifice in its own xi (0 beyond its
+    bounce line) on the centred 4 xi nodes (placed by ``lines[2:]``, from
+    :func:`xi_stencils`), and the lines are summed with the stencil's weights into
+    ``scratch``'s sums. Returns False (the caller interpolates in the common xi) where
+    the stencil is of one kind, a line has no bounce line value, or a cell is not
+    usable. Measured on 4,000 random one-stroke landings (README, "Lookup accuracy and
+    speed"): N p99 4.9 -> 2.1 % table only. (fastmath keeps NaN semantics, as in
+    :func:`_accumulate`.)
+    """
+    lines_lqb, _, xi_index, xi_inv = lines
+    w, first, cnt, _, acc, _ = scratch
+    if not _mixed_stencil(nodes, lines, log_q_span[0], V, scratch, k_map):
         return False
     xn = nodes[0]
     nx = xn.shape[0]
-    nq = values.shape[5]
-    for q in range(nq):
-        acc[q] = 0.0
+    bins = xi_index.shape[0] - 1
+    lq_max = log_q_span[1]
+    s0 = s1 = s2 = s3 = 0.0
     for a in range(cnt[1]):
         ia = first[1] + a
         for b in range(cnt[2]):
@@ -333,23 +454,33 @@ def _per_line(values, nodes, lines_lqb, lq, log_q_span, V, scratch, wx):
                     id_ = first[4] + d
                     wl = wabc * w[4, d]
                     lqb = lines_lqb[ia, ib, ic, id_]
-                    xi = min(max(xi_of(lq, lqb, log_q_span[1]), 0.0), 1.0)
-                    j = _interval(xi, xn)
-                    if abs(xi - xn[j]) <= _ON_NODE:
-                        x0, mx = j, 1
-                        wx[0] = 1.0
-                    elif j + 1 < nx and abs(xi - xn[j + 1]) <= _ON_NODE:
-                        x0, mx = j + 1, 1
-                        wx[0] = 1.0
-                    else:
-                        x0, mx = max(0, min(j - 1, nx - 4)), 4
-                        _lagrange(xi, xn, x0, 4, wx)
-                    for e in range(mx):
+                    xi = min(max((lq - lqb) / (lq_max - lqb), 0.0), 1.0)  # xi_of, clamped
+                    j = xi_index[int(xi * bins)]
+                    while j < nx - 2 and xn[j + 1] <= xi:
+                        j += 1
+                    if xi - xn[j] <= _ON_NODE or xn[j + 1] - xi <= _ON_NODE:
+                        row = values[j if xi - xn[j] <= _ON_NODE else j + 1, ia, ib, ic, id_]
+                        s0 += wl * row[0]
+                        s1 += wl * row[1]
+                        s2 += wl * row[2]
+                        s3 += wl * row[3]
+                        continue
+                    x0 = max(0, min(j - 1, nx - 4))
+                    d0, d1 = xi - xn[x0], xi - xn[x0 + 1]
+                    d2, d3 = xi - xn[x0 + 2], xi - xn[x0 + 3]
+                    d01, d23 = d0 * d1, d2 * d3
+                    inv = xi_inv[x0]
+                    for e, we in enumerate(
+                        (d1 * d23 * inv[0], d0 * d23 * inv[1], d01 * d3 * inv[2], d01 * d2 * inv[3])
+                    ):
                         row = values[x0 + e, ia, ib, ic, id_]
-                        we = wl * wx[e]
-                        for q in range(nq):
-                            acc[q] += we * row[q]
-    for q in range(nq):  # noqa: SIM110 (a loop: numba compiles no generators here)
+                        we *= wl
+                        s0 += we * row[0]
+                        s1 += we * row[1]
+                        s2 += we * row[2]
+                        s3 += we * row[3]
+    acc[0], acc[1], acc[2], acc[3] = s0, s1, s2, s3
+    for q in range(4):  # noqa: SIM110 (a loop: numba compiles no generators here)
         if not np.isfinite(acc[q]):
             return False
     return True
@@ -370,20 +501,22 @@ def _scratch():
 
 @njit(cache=True)
 def _pipeline_range(
-    bt, qb, land, grade, lines_lqb, skip_rough, per_line, b_max, log_q_span, log_sk,
+    bt, qb, land, grade, lines, skip_rough, per_line, b_max, log_q_span, log_sk, k_map,
     span_given, U, out, source, log_qb, p0, p1,
 ):  # fmt: skip
     """The three lookup stages for points ``p0:p1`` of ``U`` (log Q, log R, log S, k, burst).
 
     ``bt``, ``qb``, ``land`` are (values, ok, nodes) of the burst threshold, the bounce
     line and the landed-side table; ``grade`` the landed-side cells' ``lookup_grade``.
-    ``lines_lqb`` holds log Q of the stored bounce line of every (R, S, k, eta) line
-    (the table's smallest Q where every orifice lands; NaN for none); with ``per_line``
+    ``lines`` holds log Q of the stored bounce line of every (R, S, k, eta) line (the
+    table's smallest Q where every orifice lands; NaN for none) and
+    :func:`xi_stencils` of the xi nodes; with ``per_line``
     a point whose stencil mixes those kinds of line is read line by line
     (:func:`_per_line`; not with ``span_given``, whose points are on the xi nodes of
     their own line). ``skip_rough``: leave points in rough cells NaN (they will be solved). Codes as
     :class:`Source`. ``log_qb`` receives log Q of the bounce line at each
-    point's (R, S, k, burst) (NaN if none). ``log_sk`` says whether the S and k columns
+    point's (R, S, k, burst) (NaN if none). ``k_map``: as :func:`_interp_range`.
+    ``log_sk`` says whether the S and k columns
     of ``U`` are logarithms; ``log_q_span`` holds log Q of the table's smallest and
     largest orifices. With ``span_given`` the first column of ``U`` is not log Q but
     the fraction, in log Q, of the way from the line's bounce line (or the table's
@@ -398,7 +531,6 @@ def _pipeline_range(
     V = np.empty((1, 5))
     o1 = np.empty((1, 1))
     s1 = np.empty(1, dtype=np.int8)
-    wx = np.empty(4)
     # the landed stage runs once over the points that reach it, after the loop: one
     # call instead of one a point (measured on the inversion's plane of 290 points:
     # 275 -> 190 us, the same numbers)
@@ -421,7 +553,7 @@ def _pipeline_range(
                 V[0, j] = U[p, j]
             V[0, 0] = 0.0
             V[0, 4] = 0.0
-            _interp_range(bt[0], bt[1], bt[2], V, o1, s1, 0, 1, scratch)
+            _interp_range(bt[0], bt[1], bt[2], V, o1, s1, 0, 1, scratch, k_map)
             line_code = s1[0]
             cap = burst_cap(math.exp(o1[0, 0]), b_max)
             eta = eta_of(U[p, 4], cap)
@@ -429,7 +561,7 @@ def _pipeline_range(
             bounce_ok = False
             if not line_beyond:
                 V[0, 4] = min(max(eta, 0.0), 1.0)
-                _interp_range(qb[0], qb[1], qb[2], V, o1, s1, 0, 1, scratch)
+                _interp_range(qb[0], qb[1], qb[2], V, o1, s1, 0, 1, scratch, k_map)
                 line_code = max(line_code, s1[0])
                 bounce_ok = s1[0] != _INVALID
                 line_lqb = o1[0, 0]
@@ -468,7 +600,7 @@ def _pipeline_range(
         if (
             per_line
             and not span_given
-            and _per_line(land[0], land[2], lines_lqb, U[p, 0], log_q_span, V, scratch, wx)
+            and _per_line(land[0], land[2], lines, U[p, 0], log_q_span, V, scratch, k_map)
         ):
             from_smooth_row(scratch[4], N_burst, out, p)
             source[p] = _ROUGH if rough else max(line_code, _CUBIC)
@@ -479,7 +611,7 @@ def _pipeline_range(
         m += 1
     o4 = np.empty((m, nq))
     s4 = np.empty(m, dtype=np.int8)
-    _interp_range(land[0], land[1], land[2], VL, o4, s4, 0, m, scratch)
+    _interp_range(land[0], land[1], land[2], VL, o4, s4, 0, m, scratch, k_map)
     for i in range(m):
         p = at[i]
         if s4[i] == _INVALID:
@@ -500,8 +632,9 @@ _CHUNK = 4096
 def _pipeline_parallel(
     bt_v, bt_ok, b0, b1, b2, b3, b4,
     qb_v, qb_ok, q0, q1, q2, q3, q4,
-    la_v, la_ok, l0, l1, l2, l3, l4, grade, lines_lqb, skip_rough, per_line,
-    b_max, log_q_span, log_sk, span_given, U, out, source, log_qb,
+    la_v, la_ok, l0, l1, l2, l3, l4, grade, lines_lqb, mixed, xi_index, xi_inv, skip_rough,
+    per_line,
+    b_max, log_q_span, log_sk, k_map, span_given, U, out, source, log_qb,
 ):  # fmt: skip
     # arrays one by one: numba's parallel loops take no nested tuples of arrays
     n = U.shape[0]
@@ -511,19 +644,20 @@ def _pipeline_parallel(
             (bt_v, bt_ok, (b0, b1, b2, b3, b4)),
             (qb_v, qb_ok, (q0, q1, q2, q3, q4)),
             (la_v, la_ok, (l0, l1, l2, l3, l4)),
-            grade, lines_lqb, skip_rough, per_line, b_max, log_q_span, log_sk, span_given,
-            U, out, source, log_qb, c * _CHUNK,
+            grade, (lines_lqb, mixed, xi_index, xi_inv), skip_rough, per_line, b_max,
+            log_q_span, log_sk, k_map, span_given, U, out, source, log_qb, c * _CHUNK,
             min(n, (c + 1) * _CHUNK),
         )  # fmt: skip
 
 
 @serialised  # one parallel region at a time (core.threads)
 @njit(cache=True, parallel=True)
-def _stage_parallel(values, ok, n0, n1, n2, n3, n4, U, out, source):
-    """One interpolation stage at many points, over numba's threads."""
+def _stage_parallel(values, ok, n0, n1, n2, n3, n4, U, out, source, k_map):
+    """One interpolation stage at many points, over numba's threads (``k_map``: as
+    :func:`_interp_range`)."""
     n = U.shape[0]
     for c in prange((n + _CHUNK - 1) // _CHUNK):
         _interp_range(
             values, ok, (n0, n1, n2, n3, n4), U, out, source, c * _CHUNK,
-            min(n, (c + 1) * _CHUNK), _scratch(),
+            min(n, (c + 1) * _CHUNK), _scratch(), k_map,
         )  # fmt: skip

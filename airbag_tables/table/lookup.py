@@ -41,9 +41,17 @@ from ..core.limits import LOOKUP_TOLERANCE, USEFUL
 from ..core.report import plain
 from ..core.validation import DOMAIN, broadcast_inputs
 from ..solver import Status, solve_many
-from .coords import LOOKUP_VARS, axis_coordinate, landed_values, to_smooth
+from .coords import LOOKUP_VARS, axis_coordinate, k_map_of, landed_values, to_smooth
 from .grid import AXES, Grid
-from .interpolation import _CHUNK, Source, _pipeline_parallel, _pipeline_range, is_rough
+from .interpolation import (
+    _CHUNK,
+    Source,
+    _pipeline_parallel,
+    _pipeline_range,
+    is_rough,
+    mixed_blocks,
+    xi_stencils,
+)
 from .location import default_table
 from .schema import (
     GRADE_UNCHECKED,
@@ -116,6 +124,7 @@ class Stages(NamedTuple):
     b_max: float
     log_q_max: float
     log_sk: np.ndarray
+    k_map: np.ndarray
 
 
 class Tables:
@@ -167,8 +176,11 @@ class Tables:
         # stage 1: log Q of the bounce line over (R, S, k, eta), a dummy first axis
         lqb = np.log(np.asarray(arrays["Q_bounce"], dtype=np.float64))
         self._qb = stage(lqb[None, ..., None], dummy, R_nodes, S_nodes, k_nodes, eta_nodes)
-        # each line's own bounce line, for the per-line read of mixed stencils
-        self._line_lqb = np.ascontiguousarray(lqb)
+        # each line's own bounce line and the xi nodes' stencils, for the per-line
+        # read of mixed stencils
+        log_q_min = math.log(self.grid.axis("Q").values[0])
+        mixed = mixed_blocks(lqb, log_q_min)
+        self._lines = (np.ascontiguousarray(lqb), mixed, *xi_stencils(xi_nodes))
         # stage 2: the landed side over (xi, R, S, k, eta); only one-stroke landings
         # count. Packed one xi node at a time, so that the float64 intermediates stay
         # small (the same numbers as packing it whole)
@@ -188,6 +200,7 @@ class Tables:
         self._grade = np.ascontiguousarray(grade)
         self._b_max = self.grid.axis("burst_psi").values[-1]
         self._log_sk = np.array([self.grid.axis(a).scale == "log" for a in ("S", "k")])
+        self._k_map = k_map_of(self.grid)
         self._log_q_max = math.log(self.grid.axis("Q").values[-1])
         self._log_q_span = np.array([math.log(self.grid.axis("Q").values[0]), self._log_q_max])
 
@@ -227,10 +240,10 @@ class Tables:
         Returns
         -------
         dict
-            ``checked``: landed-side cells checked at their midpoints; ``rough``: those
-            a lookup solves directly (graded above half the tolerance); ``cells``: all
-            landed-side cells; ``tolerance``: the lookup tolerance (N relative, sigma and
-            T1 absolute) [-].
+            ``checked``: landed-side cells checked at their midpoints (and faces);
+            ``rough``: those a lookup solves directly (graded above half the tolerance);
+            ``cells``: all landed-side cells; ``tolerance``: the lookup tolerance (N
+            relative, sigma and T1 absolute) [-].
         """
         return {
             "cells": int(self._grade.size),
@@ -244,7 +257,7 @@ class Tables:
         """The packed interpolation stages (for the build's cell check)."""
         return Stages(
             self._bt, self._qb, self._land, self._grade, self._b_max, self._log_q_max,
-            self._log_sk,
+            self._log_sk, self._k_map,
         )  # fmt: skip
 
     @property
@@ -408,12 +421,12 @@ class Tables:
         source = np.empty(n, dtype=np.int8)
         log_qb = np.empty(n) if log_qb is None else log_qb
         span = self._log_q_span
-        rest = (self._b_max, span, self._log_sk, span_given, U, out, source, log_qb)
+        rest = (self._b_max, span, self._log_sk, self._k_map, span_given, U, out, source, log_qb)
         if parallel and n >= 2 * _CHUNK:
             flat = [x for v, ok, nodes in (self._bt, self._qb, self._land) for x in (v, ok, *nodes)]
-            _pipeline_parallel(*flat, self._grade, self._line_lqb, skip_rough, per_line, *rest)
+            _pipeline_parallel(*flat, self._grade, *self._lines, skip_rough, per_line, *rest)
         else:
-            stages = (self._bt, self._qb, self._land, self._grade, self._line_lqb)
+            stages = (self._bt, self._qb, self._land, self._grade, self._lines)
             _pipeline_range(*stages, skip_rough, per_line, *rest, 0, n)
         return out, source
 
