@@ -20,18 +20,14 @@ in ``benchmarks/lookup_accuracy.py --region landed``; the table is looked up wit
 * ``--refine S K``: also build a table with S and k axes of S and K nodes (the landed
   side only: the grid cubes' Q and burst axes collapsed to 3 nodes each) and measure
   it on the same points; about 5 minutes for 49 and 9 nodes on 2 cores.
-* ``--per-line``: a prototype of another landed-side interpolation, in Python, on the
-  same points: each (R, S, k, eta) line of the point's stencil is read at the point's
-  own orifice, in that line's own xi (from its own bounce line, clamped at 0 where the
-  point is beyond it), and the lines are then combined with the stencil's weights. The
-  lookup instead reads every line at one xi, from the bounce line interpolated to the
-  point; where a stencil mixes lines with a bounce line and lines on which every
-  orifice lands (their xi runs from the table's smallest Q), one xi is a different
-  orifice on each kind of line. Also the mix: per line on those stencils only, the
-  lookup elsewhere. About 1 ms a point.
+
+The lookup measured is the shipped one: it reads a stencil that mixes both kinds of
+line line by line, each line at the point's own orifice
+(``airbag_tables/table/interpolation.py``, ``_per_line``), and k in its stretched
+coordinate (``airbag_tables/table/coords.py``, ``K_LOAD``).
 
 Run (from the repository root):
-    python -m benchmarks.table_error_sources [--points 20000] [--refine 49 9] [--per-line]
+    python -m benchmarks.table_error_sources [--points 20000] [--refine 49 9]
 """
 
 from __future__ import annotations
@@ -129,58 +125,6 @@ def stencil_kinds(tables: Tables, pts: dict[str, np.ndarray]) -> np.ndarray:
     return np.where(count == 0, 0, np.where(count == total, 1, 2))
 
 
-def _lagrange(x: float, nd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The centred 4-node stencil of ``x`` on ``nd`` and its weights (the node alone on
-    a node or a one-node axis), as the lookup's (``table/interpolation.py``)."""
-    n = len(nd)
-    j = int(np.argmin(np.abs(nd - x)))
-    if n == 1 or abs(nd[j] - x) <= 1e-12 * (nd[-1] - nd[0]):
-        return np.array([j]), np.array([1.0])
-    i = int(np.clip(np.searchsorted(nd, x) - 2, 0, n - 4))
-    idx = np.arange(i, i + 4)
-    w = np.ones(4)
-    for a in range(4):
-        for b in range(4):
-            if a != b:
-                w[a] *= (x - nd[idx[b]]) / (nd[idx[a]] - nd[idx[b]])
-    return idx, w
-
-
-def per_line_errors(tables: Tables, pts: dict[str, np.ndarray], sol) -> dict[str, np.ndarray]:
-    """Errors of the ``--per-line`` prototype at ``pts`` (module doc); NaN where a line
-    of the stencil has no value."""
-    from airbag_tables.core.model import burst_pressure_ratio, retardation
-
-    values, _, nodes = tables.stages.landed
-    values = np.asarray(values, dtype=np.float64)
-    xi_nodes, *line_nodes = (np.asarray(nd) for nd in nodes)
-    log_qb = np.log(tables.dataset["Q_bounce"].values)
-    log_q_max = np.log(tables.range("Q")[1])
-    V = lookup_coordinates(tables, pts)
-    n = pts["Q"].size
-    out = np.full((n, 3), np.nan)
-    for p in range(n):
-        lq = np.log(pts["Q"][p])
-        coords = (V[p, 1], V[p, 2], V[p, 3], min(max(V[p, 4], 0.0), 1.0))
-        sten = [_lagrange(c, nd) for c, nd in zip(coords, line_nodes, strict=True)]
-        acc = np.zeros(values.shape[-1])
-        for combo in itertools.product(*(range(len(i)) for i, _ in sten)):
-            line_idx = tuple(sten[a][0][c] for a, c in enumerate(combo))
-            w = np.prod([sten[a][1][c] for a, c in enumerate(combo)])
-            lqb = log_qb[line_idx]
-            xi = max((lq - lqb) / (log_q_max - lqb), 0.0)
-            ix, wx = _lagrange(xi, xi_nodes)
-            acc += w * (wx @ values[(ix, *line_idx)])
-        N_burst = retardation(burst_pressure_ratio(pts["burst_psi"][p]), pts["S"][p], pts["k"][p])
-        out[p] = max(np.exp(acc[0]) - 1.0, N_burst), np.sqrt(max(acc[1], 0.0)), np.exp(acc[2])
-    with np.errstate(invalid="ignore", divide="ignore"):
-        return {
-            "N": np.abs(out[:, 0] / sol.N - 1),
-            "sigma": np.abs(out[:, 1] - sol.sigma),
-            "T1": np.abs(out[:, 2] - sol.T1),
-        }
-
-
 def refined_table(n_s: int, n_k: int, folder: Path) -> Tables:
     """A landed-side table with ``n_s`` S and ``n_k`` k nodes (the rest as the default)."""
     from airbag_tables.table.compute import table_dataset
@@ -202,7 +146,6 @@ def main() -> None:
     parser.add_argument("--points", type=int, default=20000)
     parser.add_argument("--seed", type=int, default=5)
     parser.add_argument("--refine", type=int, nargs=2, metavar=("S", "K"), default=None)
-    parser.add_argument("--per-line", action="store_true", help="the per-line prototype")
     args = parser.parse_args()
     tables = open_tables(args.table)
     rng = np.random.default_rng(args.seed)
@@ -227,17 +170,6 @@ def main() -> None:
         print(f"{'':44}({100 * share:.0f} % of the points off by more than 0.5 % in N)")
         for k, label in enumerate(("every line with a bounce line", "no line", "both kinds")):
             line(f"    and {label}", err, peak & (kind == k))
-    if args.per_line:
-        fine = per_line_errors(tables, pts, sol)
-        print("== the same random landings, each stencil line read at the point's own Q")
-        both = {k: np.where(np.isfinite(err["N"]), v, np.nan) for k, v in fine.items()}
-        line("  all (where the lookup has a value)", both)
-        kinds = ("every line with a bounce line", "no line with one", "both kinds")
-        for k, label in enumerate(kinds):
-            line(f"  stencil: {label}", both, kind == k)
-        line("  peak at impact, both kinds", both, at_impact & (kind == 2))
-        hybrid = {k: np.where(kind == 2, both[k], err[k]) for k in err}
-        line("  per line on mixed stencils only", hybrid)
     by_axis(tables, args.points, rng)
     if args.refine:
         fine = refined_table(*args.refine, Path("."))

@@ -78,13 +78,13 @@ def lookup_coordinates(tables, pts: dict[str, np.ndarray]) -> np.ndarray:
     V = np.stack([np.zeros(n), np.log(pts["R"]), np.log(pts["S"]), pts["k"], np.zeros(n)], -1)
     out, src = np.empty((n, 1)), np.empty(n, dtype=np.int8)
     bt, qb = st.burst_threshold, st.bounce_line
-    _stage_parallel(bt[0], bt[1], *bt[2], V, out, src, st.k_map)
+    _stage_parallel(bt[0], bt[1], *bt[2], V, out, src)
     cap = burst_cap(np.exp(out[:, 0]), st.b_max)
     with np.errstate(invalid="ignore", divide="ignore"):
         V[:, 4] = np.where(pts["burst_psi"] > 0, pts["burst_psi"] / cap, 0.0)
     eta = V[:, 4].copy()
     V[:, 4] = np.clip(eta, 0.0, 1.0)
-    _stage_parallel(qb[0], qb[1], *qb[2], V, out, src, st.k_map)
+    _stage_parallel(qb[0], qb[1], *qb[2], V, out, src)
     V[:, 0] = xi_of(np.log(pts["Q"]), out[:, 0], st.log_q_max)
     V[:, 4] = eta
     return V

@@ -120,10 +120,10 @@ def bags_at(tables: Tables, W: np.ndarray) -> dict[str, np.ndarray]:
     V[:, 0] = 0.0
     V[:, 4] = 0.0
     bt, qb = st.burst_threshold, st.bounce_line
-    _stage_parallel(bt[0], bt[1], *bt[2], V, out, src, st.k_map)
+    _stage_parallel(bt[0], bt[1], *bt[2], V, out, src)
     cap = burst_cap(np.exp(out[:, 0]), st.b_max)
     V[:, 4] = W[:, 4]
-    _stage_parallel(qb[0], qb[1], *qb[2], V, out, src, st.k_map)
+    _stage_parallel(qb[0], qb[1], *qb[2], V, out, src)
     log_qb = np.where(src == Source.INVALID, np.nan, out[:, 0])
     return {
         "Q": np.exp(log_q_of(W[:, 0], log_qb, st.log_q_max)),

@@ -4,8 +4,8 @@
   log(N + 1), sigma^2, log(T1), E_res (:func:`to_smooth`, :func:`from_smooth_row`,
   :func:`from_smooth`).
 * An axis value and its coordinate: log for log-scaled axes (:func:`axis_coordinate`);
-  along k, the interpolation weights are those of ``log(1 + c k)``, ``c = K_LOAD / S``
-  (:func:`k_stretch`).
+  along k on the landed side, the interpolation weights are those of ``log(1 + c k)``,
+  ``c = K_LOAD / S`` (:func:`k_stretch`).
 * The landed-side orifice coordinate ``xi = log(Q/Q_b) / log(Q_max/Q_b)`` of the bounce
   line ``Q_b``, and back (:func:`xi_of`, :func:`log_q_of`).
 * The burst coordinate ``eta = burst / min(b*, b_max)`` of the burst threshold ``b*``
@@ -110,8 +110,8 @@ def axis_coordinate(grid: Any, name: str, x: np.ndarray) -> np.ndarray:
     return np.log(x) if grid.axis(name).scale == "log" else np.asarray(x, dtype=np.float64)
 
 
-#: The lookup's interpolation coordinate along the fabric's extensibility k is
-#: ``log(1 + c k)`` with ``c = K_LOAD / S`` (:func:`k_stretch`). The fabric law
+#: The lookup's interpolation coordinate along the fabric's extensibility k on the
+#: landed side is ``log(1 + c k)`` with ``c = K_LOAD / S`` (:func:`k_stretch`). The fabric law
 #: ``g(P) = 1 + k (P - 1)`` (SPEC section 8, eqs. 1g, 2g) acts through ``k (P - 1)``, and
 #: the bag's gauge pressure at the peak goes as ``(N + 1) / S``: where a heavy load
 #: (small S) bottoms at several atmospheres gauge, N falls steeply over the first
@@ -119,8 +119,10 @@ def axis_coordinate(grid: Any, name: str, x: np.ndarray) -> np.ndarray:
 #: nodes (1,085 random one-stroke landings with 3-25 g, interpolated in k alone), N p99
 #: by kind of line: every orifice lands 2.20 -> 0.32 %, a bounce line 0.15 -> 0.15 %,
 #: mixed 1.39 -> 0.43 %. In the lookup (4,000 random landings, table only, with the
-#: per-line read): N p99 2.12 -> 1.47 %; K_LOAD 24, 32, 64: 1.52, 1.51, 1.61 %; ``c``
-#: going as S^-0.5, S^-1.4 or S^-2 instead of 1/S: no better (1.48-1.60 %).
+#: per-line read, every stage stretched): N p99 2.12 -> 1.47 %; K_LOAD 24, 32, 64:
+#: 1.52, 1.51, 1.61 %; ``c`` going as S^-0.5, S^-1.4 or S^-2 instead of 1/S: no better
+#: (1.48-1.60 %). The burst threshold and bounce line stay in k itself (1.62 %: it
+#: keeps their flags, see :func:`.interpolation._pipeline_range`).
 K_LOAD: float = 48.0
 
 

@@ -515,7 +515,10 @@ def _pipeline_range(
     (:func:`_per_line`; not with ``span_given``, whose points are on the xi nodes of
     their own line). ``skip_rough``: leave points in rough cells NaN (they will be solved). Codes as
     :class:`Source`. ``log_qb`` receives log Q of the bounce line at each
-    point's (R, S, k, burst) (NaN if none). ``k_map``: as :func:`_interp_range`.
+    point's (R, S, k, burst) (NaN if none). ``k_map``: as :func:`_interp_range`, for the
+    landed side (the burst threshold and the bounce line are interpolated in k itself:
+    in the stretched k, 40 of 2,000 random useful bags were flagged beyond the bounce
+    line instead of 27).
     ``log_sk`` says whether the S and k columns
     of ``U`` are logarithms; ``log_q_span`` holds log Q of the table's smallest and
     largest orifices. With ``span_given`` the first column of ``U`` is not log Q but
@@ -531,6 +534,7 @@ def _pipeline_range(
     V = np.empty((1, 5))
     o1 = np.empty((1, 1))
     s1 = np.empty(1, dtype=np.int8)
+    plain_k = np.zeros_like(k_map)  # the burst threshold and bounce line: k itself
     # the landed stage runs once over the points that reach it, after the loop: one
     # call instead of one a point (measured on the inversion's plane of 290 points:
     # 275 -> 190 us, the same numbers)
@@ -553,7 +557,7 @@ def _pipeline_range(
                 V[0, j] = U[p, j]
             V[0, 0] = 0.0
             V[0, 4] = 0.0
-            _interp_range(bt[0], bt[1], bt[2], V, o1, s1, 0, 1, scratch, k_map)
+            _interp_range(bt[0], bt[1], bt[2], V, o1, s1, 0, 1, scratch, plain_k)
             line_code = s1[0]
             cap = burst_cap(math.exp(o1[0, 0]), b_max)
             eta = eta_of(U[p, 4], cap)
@@ -561,7 +565,7 @@ def _pipeline_range(
             bounce_ok = False
             if not line_beyond:
                 V[0, 4] = min(max(eta, 0.0), 1.0)
-                _interp_range(qb[0], qb[1], qb[2], V, o1, s1, 0, 1, scratch, k_map)
+                _interp_range(qb[0], qb[1], qb[2], V, o1, s1, 0, 1, scratch, plain_k)
                 line_code = max(line_code, s1[0])
                 bounce_ok = s1[0] != _INVALID
                 line_lqb = o1[0, 0]
@@ -652,12 +656,12 @@ def _pipeline_parallel(
 
 @serialised  # one parallel region at a time (core.threads)
 @njit(cache=True, parallel=True)
-def _stage_parallel(values, ok, n0, n1, n2, n3, n4, U, out, source, k_map):
-    """One interpolation stage at many points, over numba's threads (``k_map``: as
-    :func:`_interp_range`)."""
+def _stage_parallel(values, ok, n0, n1, n2, n3, n4, U, out, source):
+    """One interpolation stage at many points, over numba's threads (the burst
+    threshold or the bounce line: in k itself)."""
     n = U.shape[0]
     for c in prange((n + _CHUNK - 1) // _CHUNK):
         _interp_range(
             values, ok, (n0, n1, n2, n3, n4), U, out, source, c * _CHUNK,
-            min(n, (c + 1) * _CHUNK), _scratch(), k_map,
+            min(n, (c + 1) * _CHUNK), _scratch(), np.zeros(2),
         )  # fmt: skip
