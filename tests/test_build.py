@@ -163,6 +163,44 @@ def test_build_is_deterministic(small_table: Path, tmp_path: Path) -> None:
         np.testing.assert_array_equal(a[name], b[name])
 
 
+def test_fingerprint_computed_beside_the_workers_names_table_and_checkpoints(
+    tmp_path: Path, monkeypatch
+) -> None:
+    # a build with nothing to compare with computes the fingerprint in a thread while
+    # the blocks are solved: the table records it, the blocks finished meanwhile are
+    # saved in the folder it names once it is known, and the folder is removed at the end
+    import airbag_tables.table.build as build_module
+
+    seen = []
+    real = build_module._save_block
+
+    def save(folder, kind, block, arrays):
+        seen.append(folder.name)
+        stamps.append(time.perf_counter())
+        real(folder, kind, block, arrays)
+
+    stamps: list[float] = []
+
+    def slow_fingerprint():  # as on a fresh install, where it compiles for ~35 s
+        time.sleep(1.0)
+        return fingerprint()
+
+    monkeypatch.setattr(build_module, "_save_block", save)
+    monkeypatch.setattr(build_module, "fingerprint", slow_fingerprint)
+    out = tmp_path / "fresh.h5"
+    grid = Grid.from_spec(SMALL)
+    t0 = time.perf_counter()
+    build(grid, out, jobs=1, backend="sequential", progress=False, block_cells=100)
+    assert time.perf_counter() - t0 > 1.0
+    assert stamps[0] - t0 > 1.0  # nothing saved before the fingerprint was known
+    key = build_module._build_key(grid, 100, fingerprint())
+    n_blocks = -(-grid.size // 100) + -(-grid.n_lines // build_module.BLOCK_LINES)
+    assert len(seen) == n_blocks  # every block saved, the early ones once it was known
+    assert set(seen) == {f".build-fresh.h5-{key}"}
+    assert xr.open_dataset(out).attrs["fingerprint"] == fingerprint()
+    assert not list(tmp_path.glob(".build-*"))
+
+
 def test_existing_table_of_same_grid_is_up_to_date(small_table: Path) -> None:
     before = _sha(small_table)
     summary = build(Grid.from_spec(SMALL), small_table, progress=False, block_cells=37)
