@@ -105,17 +105,15 @@ def round_trip(tables, truths) -> dict[str, int]:
 
 def test_round_trip_random_truths(tables) -> None:
     # 250 random useful bags over all S, k and burst: every target found, every answer
-    # a one-stroke landing on it, the truth's own (Q, R) among the answers for all but
-    # at most one. The one this sample misses (truth 170: S = 4.25, k = 0.098, N = 5.28,
-    # sigma = 0.104) has two answers 4 % apart in R, where sigma dips to 0.073 along
-    # the contour next to the bounce line; the table's contour ends at its bounce line
-    # between them, and the inversion returns the other one (Q = 0.911, R = 0.315). The
-    # benchmark (python -m benchmarks.bench_invert) counts such targets: 2 of 1,712 on
-    # seed 0.
+    # a one-stroke landing on it, the truth's own (Q, R) always among the answers. (Truth
+    # 170, S = 4.25, k = 0.098, N = 5.28, sigma = 0.104, has two answers 4 % apart in R
+    # where sigma dips to 0.073 along the contour next to the bounce line, the second
+    # past the table's end of the contour: found since the search goes on past a zero
+    # found at a run's exit.)
     truths = draw_truths(tables, 250, seed=13)
     counts = round_trip(tables, truths)
     assert counts["found"] == 250
-    assert counts["own"] + counts["floor"] >= 249
+    assert counts["own"] + counts["floor"] == 250
     assert counts["floor"] > 10  # strong patches are in the sample
 
 

@@ -207,6 +207,11 @@ def _brackets_in(
     return []
 
 
+#: Past a zero found at a run's exit, the search for a second one starts this far on
+#: (log R): clear of the first zero's bracket.
+_AFTER_STEP = 1e-3
+
+
 def _heads_to_zero(x: np.ndarray, g: np.ndarray, end: int, margin: float) -> bool:
     """At a run end where the table's contour leaves the landed side: ``g`` there is
     within two margins of zero, or heading through zero within two more rows (the slope
@@ -228,18 +233,23 @@ def _heads_to_zero(x: np.ndarray, g: np.ndarray, end: int, margin: float) -> boo
     return (g[end] + slope * step) * g[end] <= 0
 
 
-def _exit_brackets(contour: _Contour, run: _Run, g, end: int) -> list[tuple[float, float]]:
-    """A bracket of a zero of ``g`` between the last table row of a run and the end
-    of the direct contour beyond it (where it meets the bounce line or leaves the
-    table), found by bisection; at most one row spacing past the table's end."""
+def _exit_brackets(
+    contour: _Contour, run: _Run, g, end: int, after: float | None = None
+) -> list[tuple[float, float]]:
+    """A bracket of a zero of ``g`` between the last table row of a run (or just past
+    a zero already found there, at height ``after``) and the end of the direct contour
+    beyond it (where it meets the bounce line or leaves the table), found by
+    bisection; at most one row spacing past the table's end."""
     inner = 1 if end == 0 else len(run.lr) - 2
-    x_in = float(run.lr[inner])
+    direction = math.copysign(1.0, run.lr[end] - run.lr[inner])
+    x_in = float(run.lr[inner]) if after is None else after + direction * _AFTER_STEP
     g_in = contour.value(run, g, x_in)
     if not np.isfinite(g_in):
         return []
     lo, hi = contour.plane.lr_range
-    step = math.copysign(_EXIT_REACH, run.lr[end] - x_in)
-    x_out = min(max(float(run.lr[end]) + step, lo), hi)
+    x_out = min(max(float(run.lr[end]) + direction * _EXIT_REACH, lo), hi)
+    if after is not None and (x_out - x_in) * direction <= 0:
+        return []
     if np.isfinite(contour.value(run, g, x_out)):
         x_end = x_out
     else:
@@ -342,6 +352,11 @@ def _roots(
                 )
                 if hit is not None:
                     found.add(*hit, patch)
+                    # a second zero may lie past it, before the direct contour ends:
+                    # sigma can dip through the target and back next to the bounce line
+                    brackets += [
+                        (run, a, b) for a, b in _exit_brackets(contour, run, g, end, hit[1])
+                    ]
                     continue
             brackets += [(run, a, b) for a, b in _exit_brackets(contour, run, g, end)]
     for run, i in _prescreen(contour.bag, contour.N_c, g, suspects):
