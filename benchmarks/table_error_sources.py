@@ -42,6 +42,7 @@ import numpy as np
 
 from airbag_tables import open_tables, solve_many
 from airbag_tables.table.check import bags_at
+from airbag_tables.table.coords import every_orifice_lands
 from airbag_tables.table.grid import AXES, DEFAULT_SPEC, Grid
 from airbag_tables.table.lookup import Tables
 from tests.sampling import in_region, lookup_coordinates, region_sample
@@ -102,8 +103,7 @@ def stencil_kinds(tables: Tables, pts: dict[str, np.ndarray]) -> np.ndarray:
     """0: every line of the point's (R, S, k, eta) stencil has a bounce line; 1: none
     has (every orifice of the table lands); 2: both kinds."""
     ds = tables.dataset
-    q_bounce = ds["Q_bounce"].values
-    floor = q_bounce <= tables.range("Q")[0] * (1 + 1e-9)
+    floor = every_orifice_lands(ds["Q_bounce"].values, tables.range("Q")[0])
     st = tables.stages
     n = pts["Q"].size
     V = lookup_coordinates(tables, pts)

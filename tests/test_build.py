@@ -167,36 +167,45 @@ def test_fingerprint_computed_beside_the_workers_names_table_and_checkpoints(
     tmp_path: Path, monkeypatch
 ) -> None:
     # a build with nothing to compare with computes the fingerprint in a thread while
-    # the blocks are solved: the table records it, the blocks finished meanwhile are
-    # saved in the folder it names once it is known, and the folder is removed at the end
+    # the blocks are solved: here the fingerprint waits until a block is solved (it
+    # would wait in vain, and fail, if it were computed first), the blocks finished
+    # meanwhile are saved only once it is known, in the folder it names, the table
+    # records it and the folder is removed at the end
+    import threading
+
     import airbag_tables.table.build as build_module
 
-    seen = []
-    real = build_module._save_block
+    solved = threading.Event()
+    waited: list[bool] = []
+    known_at: list[float] = []
+    saves: list[tuple[str, float]] = []
+    run_task, save_block = build_module._run_task, build_module._save_block
 
-    def save(folder, kind, block, arrays):
-        seen.append(folder.name)
-        stamps.append(time.perf_counter())
-        real(folder, kind, block, arrays)
+    def counting_task(*args):
+        result = run_task(*args)
+        solved.set()
+        return result
 
-    stamps: list[float] = []
-
-    def slow_fingerprint():  # as on a fresh install, where it compiles for ~35 s
-        time.sleep(1.0)
+    def slow_fingerprint():
+        waited.append(solved.wait(timeout=60))
+        known_at.append(time.perf_counter())
         return fingerprint()
 
-    monkeypatch.setattr(build_module, "_save_block", save)
+    def recording_save(folder, kind, block, arrays):
+        saves.append((folder.name, time.perf_counter()))
+        save_block(folder, kind, block, arrays)
+
+    monkeypatch.setattr(build_module, "_run_task", counting_task)
     monkeypatch.setattr(build_module, "fingerprint", slow_fingerprint)
+    monkeypatch.setattr(build_module, "_save_block", recording_save)
     out = tmp_path / "fresh.h5"
     grid = Grid.from_spec(SMALL)
-    t0 = time.perf_counter()
     build(grid, out, jobs=1, backend="sequential", progress=False, block_cells=100)
-    assert time.perf_counter() - t0 > 1.0
-    assert stamps[0] - t0 > 1.0  # nothing saved before the fingerprint was known
+    assert waited == [True]  # a block was solved before the fingerprint was known
     key = build_module._build_key(grid, 100, fingerprint())
-    n_blocks = -(-grid.size // 100) + -(-grid.n_lines // build_module.BLOCK_LINES)
-    assert len(seen) == n_blocks  # every block saved, the early ones once it was known
-    assert set(seen) == {f".build-fresh.h5-{key}"}
+    assert saves
+    assert {name for name, _ in saves} == {f".build-fresh.h5-{key}"}
+    assert min(t for _, t in saves) >= known_at[0]
     assert xr.open_dataset(out).attrs["fingerprint"] == fingerprint()
     assert not list(tmp_path.glob(".build-*"))
 
@@ -397,3 +406,47 @@ def test_single_node_axes_are_checked_and_refined(tmp_path: Path) -> None:
     assert check["checked"] == summary.checked_cells > 0
     assert 0 < check["rough"] == summary.rough_cells <= check["checked"]
     check_rough_point_is_solved(tables)
+
+
+@pytest.mark.parametrize(
+    ("xi", "per_line"),
+    [([0.0, 1.0], False), ([0.0, 0.4, 1.0], False), ([0.0, 0.3, 0.6, 1.0], True)],
+)
+def test_fewer_than_four_xi_nodes_open_and_look_up_in_the_common_xi(tmp_path, xi, per_line) -> None:
+    # the per-line read needs 4 xi nodes; with fewer the table opens and every point is
+    # read in the common xi (per line and not give the same numbers), on a grid whose
+    # heavy loads give stencils that mix lines with and without a bounce line (with 4
+    # xi nodes, the same grid reads them line by line)
+    from airbag_tables import open_tables
+    from airbag_tables.table.coords import axis_coordinate
+
+    spec = {
+        "Q": {"start": 0.05, "stop": 4.0, "num": 6, "scale": "log"},
+        "R": {"start": 0.05, "stop": 0.3, "num": 4, "scale": "log"},
+        "S": {"start": 1.5, "stop": 8.0, "num": 5, "scale": "log"},
+        "k": {"values": [0.0]},
+        "burst_psi": {"values": [0.0]},
+        "xi": {"values": xi},
+        "eta": {"values": [0.0, 1.0]},
+    }
+    out = tmp_path / "coarse.h5"
+    build(Grid.from_spec(spec), out, jobs=1, backend="sequential", progress=False)
+    tables = open_tables(out)
+    q_b = tables.dataset["Q_bounce"].values
+    assert np.any(q_b == 0.05)  # both kinds of line
+    assert np.any(q_b > 0.05)
+    rng = np.random.default_rng(4)
+    n = 400
+    pts = {"Q": np.exp(rng.uniform(np.log(0.05), np.log(4.0), n)),
+           "R": np.exp(rng.uniform(np.log(0.05), np.log(0.3), n)),
+           "S": np.exp(rng.uniform(np.log(1.5), np.log(8.0), n)),
+           "k": np.zeros(n), "burst_psi": np.zeros(n)}  # fmt: skip
+    U = np.ascontiguousarray(np.stack([axis_coordinate(tables.grid, a, pts[a]) for a in AXES], -1))
+    a, src_a = tables._interpolate(U, parallel=False)
+    b, src_b = tables._interpolate(U, parallel=False, per_line=False)
+    np.testing.assert_array_equal(src_a, src_b)
+    assert np.isfinite(a[:, 0]).sum() > 50
+    if per_line:
+        assert np.mean(np.any(a != b, axis=1)[np.isfinite(b[:, 0])]) > 0.5
+    else:
+        np.testing.assert_array_equal(a, b)

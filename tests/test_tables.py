@@ -296,14 +296,43 @@ def test_chart_range_lies_in_checked_cells(tables) -> None:
     assert np.count_nonzero(grade[tuple(cells[has].T)] == GRADE_UNCHECKED) == 0
 
 
+def _mixed_stencils(tables, pts) -> np.ndarray:
+    """Points whose centred 4 x 4 x 4 x 4 stencil of (R, S, k, eta) lines (off the
+    nodes) holds both a line on which every orifice lands and one with a bounce line
+    inside the table, and no line without one: worked out here from ``Q_bounce``."""
+    from airbag_tables.table.coords import every_orifice_lands
+
+    from .sampling import lookup_coordinates
+
+    q_b = tables.dataset["Q_bounce"].values
+    q_min, q_max = tables.range("Q")
+    floor = every_orifice_lands(q_b, q_min)
+    with np.errstate(invalid="ignore"):
+        bounce = (q_b > q_min * (1 + 1e-9)) & (q_b < q_max)
+    V = lookup_coordinates(tables, pts)
+    V[:, 4] = np.clip(V[:, 4], 0.0, 1.0)
+    starts = []
+    for ax, nd in enumerate(tables.stages.landed[2][1:], start=1):
+        i = np.clip(np.searchsorted(nd, V[:, ax], side="right") - 1, 0, len(nd) - 2)
+        starts.append(np.clip(i - 1, 0, len(nd) - 4))
+    out = np.zeros(len(V), dtype=bool)
+    for p in range(len(V)):
+        block = tuple(slice(s[p], s[p] + 4) for s in starts)
+        f, g = floor[block], bounce[block]
+        out[p] = f.any() and g.any() and bool(np.all(f | g))
+    return out
+
+
 def test_mixed_stencils_are_read_line_by_line(tables) -> None:
     # Where the (R, S, k, eta) stencil mixes lines with a bounce line and lines on which
     # every orifice lands, the lookup reads each line at the point's own orifice (in
     # that line's xi) instead of at one common xi, which is a different orifice on each
-    # kind of line. Against direct solves on 800 random one-stroke landings with
-    # 3-25 g, table only: the points read line by line are a good share, their N error
-    # is well below the common-xi read's (measured: 32 % of them, p99 6.1 -> 2.8 %), and every other
-    # point is read exactly as before.
+    # kind of line. On 800 random one-stroke landings with 3-25 g, table only: the
+    # points read differently are those mixed stencils (worked out independently from
+    # the stored bounce lines), nearly all of them (a few fall back where a cell is not
+    # usable), every other point is read exactly as before, and against direct solves
+    # the N error of the per-line read is well below the common-xi read's (measured:
+    # 32 % of the points, p99 6.1 -> 2.8 %).
     from airbag_tables.table.coords import axis_coordinate
 
     from .sampling import region_sample
@@ -313,13 +342,16 @@ def test_mixed_stencils_are_read_line_by_line(tables) -> None:
     lines, src = tables._interpolate(np.ascontiguousarray(U), parallel=False)
     common, src_c = tables._interpolate(np.ascontiguousarray(U), parallel=False, per_line=False)
     np.testing.assert_array_equal(src, src_c)
+    expected = _mixed_stencils(tables, pts)
     sol = solve_many(*(pts[a] for a in AXES))
     with np.errstate(invalid="ignore"):
-        mixed = np.isfinite(common[:, 0]) & np.any(lines != common, axis=1)
-        err_lines = np.abs(lines[mixed, 0] / sol.N[mixed] - 1)
-        err_common = np.abs(common[mixed, 0] / sol.N[mixed] - 1)
-    assert mixed.mean() > 0.2
+        valid = np.isfinite(common[:, 0])
+        changed = valid & np.any(lines != common, axis=1)
+        err_lines = np.abs(lines[changed, 0] / sol.N[changed] - 1)
+        err_common = np.abs(common[changed, 0] / sol.N[changed] - 1)
+    assert not np.any(changed & ~expected)  # only mixed stencils are read line by line
+    assert changed.sum() >= 0.9 * (expected & valid).sum()
+    assert changed.mean() > 0.2
+    np.testing.assert_array_equal(lines[valid & ~expected], common[valid & ~expected])
     assert np.percentile(err_lines, 99) < 0.035
     assert np.percentile(err_lines, 99) < 0.5 * np.percentile(err_common, 99)
-    same = np.isfinite(common[:, 0]) & ~mixed
-    np.testing.assert_array_equal(lines[same], common[same])

@@ -2,8 +2,10 @@
 
 The grid's cells are cut into blocks of consecutive cells (C order) and solved with
 joblib, on local processes (``loky``) or on a Dask cluster (``dask``). Each finished
-block is saved at once, atomically, in a checkpoint folder beside the output, so a
-killed build resumes where it stopped and gives the same file. The table is written to
+block is saved atomically in a checkpoint folder beside the output, so a killed build
+resumes where it stopped and gives the same file (the folder is named by the code's
+fingerprint; on a first build it is computed beside the workers, and the blocks
+finished meanwhile wait in memory until then: :class:`_Checkpoints`). The table is written to
 a temporary file in the output's folder and moved over the output only when complete:
 an interrupted or failed build never leaves a half-written table and never damages the
 one that was there.
@@ -14,11 +16,13 @@ from __future__ import annotations
 import collections
 import concurrent.futures
 import contextlib
+import glob
 import hashlib
 import json
 import os
 import shutil
 import tempfile
+import threading
 import time
 from collections.abc import Iterator
 from dataclasses import dataclass, field
@@ -107,16 +111,36 @@ class _Checkpoints:
     The fingerprint takes a fresh install's first build about 35 s, nearly all of it
     compiling the solver and the lookup. Where nothing is there to compare it with (no
     table at the output, or ``force``, and no checkpoint folder of this output) it is
-    computed in a thread while the workers solve, and the finished blocks wait in
-    memory until it is known (measured: a fresh clone's first build 123.2 -> 111.9 s).
-    A build killed before then has saved nothing, and starts again from the beginning.
+    computed in a background thread while the workers solve (:meth:`in_background`),
+    and the finished blocks wait in memory until it is known (README, "The chart
+    database": a fresh clone's first build 123.2 -> 113.9 s). A build killed before
+    then has saved nothing and starts again from the beginning; an error in the
+    fingerprint is raised where the build next saves a block, or at its end.
     """
 
-    def __init__(self, out: Path, grid: Grid, block_cells: int, value: Any) -> None:
+    def __init__(self, out: Path, grid: Grid, block_cells: int, value: Any, force: bool) -> None:
         self._out, self._grid, self._block_cells = out, grid, block_cells
         self._value = value  # the fingerprint, or a Future of it
+        self._force = force  # empty an existing folder of the same key first
         self._folder: Path | None = None
         self._waiting: dict[tuple[str, int], dict[str, np.ndarray]] = {}
+
+    @classmethod
+    def in_background(
+        cls, out: Path, grid: Grid, block_cells: int, force: bool, compute: Any
+    ) -> _Checkpoints:
+        """Checkpoints whose fingerprint ``compute()`` runs in a daemon thread (an
+        interrupted build does not wait for it to exit)."""
+        future: concurrent.futures.Future = concurrent.futures.Future()
+
+        def run() -> None:
+            try:
+                future.set_result(compute())
+            except BaseException as exc:  # re-raised where the build asks for it
+                future.set_exception(exc)
+
+        threading.Thread(target=run, name="fingerprint", daemon=True).start()
+        return cls(out, grid, block_cells, future, force)
 
     @property
     def known(self) -> bool:
@@ -124,17 +148,18 @@ class _Checkpoints:
         return isinstance(self._value, str) or self._value.done()
 
     def fingerprint(self) -> str:
-        """The code's fingerprint (waits for its thread); saves what waited."""
-        value = self._resolved()
-        self.folder()
-        return value
+        """The code's fingerprint (waits for its thread; a failure there raises here)."""
+        if not isinstance(self._value, str):
+            self._value = self._value.result()
+        return self._value
 
-    def folder(self, *, force: bool = False) -> Path | None:
-        """The folder, created (``force``: emptied first) once the fingerprint is known."""
+    def folder(self) -> Path | None:
+        """The folder, created once the fingerprint is known (and the blocks that waited
+        for it saved); None before."""
         if self._folder is None and self.known:
-            key = _build_key(self._grid, self._block_cells, self._resolved())
+            key = _build_key(self._grid, self._block_cells, self.fingerprint())
             folder = self._out.parent / f".build-{self._out.name}-{key}"
-            if force and folder.exists():
+            if self._force and folder.exists():
                 shutil.rmtree(folder)
             folder.mkdir(exist_ok=True)
             self._folder = folder
@@ -142,11 +167,6 @@ class _Checkpoints:
                 _save_block(folder, kind, block, arrays)
             self._waiting.clear()
         return self._folder
-
-    def _resolved(self) -> str:
-        if not isinstance(self._value, str):
-            self._value = self._value.result()  # a failure in the thread raises here
-        return self._value
 
     def save(self, kind: str, block: int, arrays: dict[str, np.ndarray]) -> None:
         """Save a finished block, or keep it until the folder is known."""
@@ -157,7 +177,9 @@ class _Checkpoints:
             _save_block(folder, kind, block, arrays)
 
     def remove(self) -> None:
-        """Remove the folder (the table is written)."""
+        """Remove the folder once the table is written (blocks still waiting are
+        dropped: they are in the table)."""
+        self._waiting.clear()
         if self._folder is not None:
             shutil.rmtree(self._folder, ignore_errors=True)
 
@@ -262,19 +284,17 @@ def build(
     _check_output(out)
     t0 = time.perf_counter()
     compare = out.exists() and not force
-    if compare or any(out.parent.glob(f".build-{out.name}-*")):
-        checkpoints = _Checkpoints(out, grid, block_cells, fingerprint())
+    if compare or any(out.parent.glob(f".build-{glob.escape(out.name)}-*")):
+        checkpoints = _Checkpoints(out, grid, block_cells, fingerprint(), force)
     else:  # nothing to compare it with: computed while the workers solve
-        pool = concurrent.futures.ThreadPoolExecutor(1, thread_name_prefix="fingerprint")
-        checkpoints = _Checkpoints(out, grid, block_cells, pool.submit(fingerprint))
-        pool.shutdown(wait=False)
+        checkpoints = _Checkpoints.in_background(out, grid, block_cells, force, fingerprint)
     if compare:
         current = _existing_table(out, grid, checkpoints.fingerprint(), resume)
         if current is not None:
             return current
     n_blocks = -(-grid.size // block_cells)
     n_line_blocks = -(-grid.n_lines // BLOCK_LINES)
-    folder = checkpoints.folder(force=force)
+    folder = checkpoints.folder()
     thresholds = burst_thresholds(grid)
     done: dict[str, dict[int, dict[str, np.ndarray]]] = {"cells": {}, "lines": {}}
     if folder is not None:
@@ -443,6 +463,7 @@ def _solve_blocks(
                 pre_dispatch="all" if config["backend"] == "dask" else "2*n_jobs",
             )
             for result in runner(tasks(blocks)):
+                checkpoints.folder()  # the blocks that waited, once the fingerprint is in
                 if len(result) == 2:  # a chunk of the cell check
                     bar.update(state["check"].record(*result))
                     if state["check"].complete:

@@ -63,7 +63,7 @@ def cell_midpoints(tables: Tables) -> tuple[np.ndarray, dict[str, np.ndarray]]:
         Cell indices along (xi, R, S, k, eta) of each point (a cell on a face
         appears once more for each face point).
     points : dict of str to ndarray
-        ``Q``, ``R``, ``S``, ``k``, ``burst_psi`` of the midpoints, [-] and [psi];
+        ``Q``, ``R``, ``S``, ``k``, ``burst_psi`` of the check points, [-] and [psi];
         Q is NaN where the table has no bounce line there.
     """
     st = tables.stages
@@ -251,10 +251,10 @@ class CellCheck:
 def check_cells(ds: Any, *, progress: bool = True) -> np.ndarray:
     """Check the lookup in every landed-side cell a data chart draws.
 
-    Solves the midpoint of each cell directly, in parallel under the joblib
-    configuration in force, and grades the cell by the lookup's error there
-    (:func:`grade_cells`). The build runs the same :class:`CellCheck` alongside the
-    solving of the grid cells.
+    Solves each cell's check points (:func:`cell_midpoints`) directly, in parallel
+    under the joblib configuration in force, and grades the cell by the lookup's
+    largest error there (:func:`grade_cells`). The build runs the same
+    :class:`CellCheck` alongside the solving of the grid cells.
 
     Parameters
     ----------
@@ -274,7 +274,7 @@ def check_cells(ds: Any, *, progress: bool = True) -> np.ndarray:
     check = CellCheck(ds)
     runner = Parallel(return_as="generator_unordered", batch_size=1)
     bar = tqdm(
-        total=check.size, unit="cell", unit_scale=True, desc="checking", disable=not progress
+        total=check.size, unit="point", unit_scale=True, desc="checking", disable=not progress
     )
     with bar:
         for i, res in runner(check.task(i) for i in range(len(check.chunks))):

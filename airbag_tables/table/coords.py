@@ -121,8 +121,9 @@ def axis_coordinate(grid: Any, name: str, x: np.ndarray) -> np.ndarray:
 #: mixed 1.39 -> 0.43 %. In the lookup (4,000 random landings, table only, with the
 #: per-line read, every stage stretched): N p99 2.12 -> 1.47 %; K_LOAD 24, 32, 64:
 #: 1.52, 1.51, 1.61 %; ``c`` going as S^-0.5, S^-1.4 or S^-2 instead of 1/S: no better
-#: (1.48-1.60 %). The burst threshold and bounce line stay in k itself (1.62 %: it
-#: keeps their flags, see :func:`.interpolation._pipeline_range`).
+#: (1.48-1.60 %). The burst threshold and bounce line stay in k itself (then 1.62 %):
+#: stretched there too, 40 of 2,000 random useful bags were flagged beyond the bounce
+#: line instead of 27.
 K_LOAD: float = 48.0
 
 
@@ -144,6 +145,47 @@ def k_stretch(s_coord, k_map):
         return 0.0
     S = math.exp(s_coord) if k_map[1] != 0.0 else s_coord
     return k_map[0] / S
+
+
+def every_orifice_lands(q_bounce: np.ndarray, q_min: float) -> np.ndarray:
+    """Lines on which every orifice of the table lands in one stroke: their bounce line
+    search stopped at the table's smallest Q (``Q_bounce`` is ``q_min`` there).
+
+    Parameters
+    ----------
+    q_bounce : ndarray
+        ``Q_bounce`` of each (R, S, k, eta) line [-] (NaN: no landing).
+    q_min : float
+        The table's smallest Q [-].
+
+    Returns
+    -------
+    ndarray of bool
+    """
+    with np.errstate(invalid="ignore"):
+        return np.asarray(q_bounce) <= q_min * (1.0 + 1e-9)
+
+
+def lines_log_bounce(q_bounce: np.ndarray, q_min: float) -> np.ndarray:
+    """log Q of each line's bounce line as the per-line read takes it: exactly
+    ``log(q_min)`` on the lines of :func:`every_orifice_lands` (so that one comparison
+    tells the kinds apart), NaN on lines with no landing.
+
+    Parameters
+    ----------
+    q_bounce : ndarray
+        ``Q_bounce`` of each (R, S, k, eta) line [-].
+    q_min : float
+        The table's smallest Q [-].
+
+    Returns
+    -------
+    ndarray of float64, contiguous
+    """
+    with np.errstate(invalid="ignore", divide="ignore"):
+        lqb = np.log(np.asarray(q_bounce, dtype=np.float64))
+    floor = every_orifice_lands(q_bounce, q_min)
+    return np.ascontiguousarray(np.where(floor, math.log(q_min), lqb))
 
 
 @njit(cache=True)

@@ -6,7 +6,11 @@ over (R, S, k), which gives the point's burst coordinate ``eta``; the bounce lin
 line: ``Source.BOUNCES``); the landed side over (xi, R, S, k, eta). Each stage
 interpolates 4 points along every axis in the axis's own coordinate (:mod:`.coords`),
 shifting a stencil that touches an unusable cell along that axis or falling back to 2
-points (``Source.LINEAR``). The sums along the last axis run in float32, as the values
+points (``Source.LINEAR``); along k on the landed side the weights are those of the
+stretched coordinate of :func:`.coords.k_stretch`. Where a point's (R, S, k, eta)
+stencil mixes lines with a bounce line and lines on which every orifice lands, the
+landed side is read line by line, each line at the point's own orifice
+(:func:`_per_line`). The sums along the last axis run in float32, as the values
 are stored. Parallel forms split the points into chunks over numba's threads, one
 parallel region at a time (:mod:`airbag_tables.core.threads`).
 """
@@ -320,19 +324,20 @@ def xi_stencils(xi_nodes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     Parameters
     ----------
     xi_nodes : ndarray
-        The landed side's xi nodes, increasing from 0 to 1 (at least 4).
+        The landed side's xi nodes, increasing from 0 to 1 (with fewer than 4, no
+        stencil: :func:`_mixed_stencil` then reads no point line by line).
 
     Returns
     -------
     index : ndarray of int64, shape (_XI_BINS + 1,)
         The interval ``j`` (``xi_nodes[j] <= b / _XI_BINS``) of each bin's left edge.
-    inverse_denominators : ndarray, shape (len(xi_nodes) - 3, 4)
+    inverse_denominators : ndarray, shape (max(len(xi_nodes) - 3, 0), 4)
         ``1 / prod_{i != j} (x[s + j] - x[s + i])`` for the stencil from node ``s``.
     """
     x = np.asarray(xi_nodes, dtype=np.float64)
     edges = np.arange(_XI_BINS + 1) / _XI_BINS
     index = np.clip(np.searchsorted(x, edges, side="right") - 1, 0, x.size - 2)
-    inv = np.empty((x.size - 3, 4))
+    inv = np.empty((max(x.size - 3, 0), 4))  # none below 4 nodes: no per-line read
     for s in range(x.size - 3):
         for j in range(4):
             inv[s, j] = 1.0 / np.prod([x[s + j] - x[s + i] for i in range(4) if i != j])
@@ -368,12 +373,15 @@ def mixed_blocks(lines_lqb: np.ndarray, log_q_min: float) -> np.ndarray:
 
 
 @njit(cache=True)
-def _mixed_stencil(nodes, lines, log_q_min, V, scratch, k_map):
+def _mixed_stencil(nodes, lines, log_q_span, V, scratch, k_map):
     """The centred stencil of :func:`_per_line` over (R, S, k, eta) in ``scratch``'s
-    weights, starts and counts; True where it mixes kinds of line (and every line has
-    a bounce line value)."""
+    weights, starts and counts; True where it mixes kinds of line, every line has a
+    bounce line inside the table's span of Q, and the axes read have 4 nodes (xi) or
+    the point is on a node (the others)."""
     lines_lqb, mixed, _, _ = lines
     w, first, cnt, lo, _, _ = scratch
+    if nodes[0].shape[0] < 4:
+        return False
     for ax in range(1, 5):
         nd = nodes[ax]
         lo[ax] = 0 if nd.shape[0] == 1 else _interval(V[0, ax], nd)
@@ -406,9 +414,9 @@ def _mixed_stencil(nodes, lines, log_q_min, V, scratch, k_map):
             for c in range(cnt[3]):
                 for d in range(cnt[4]):
                     lqb = lines_lqb[first[1] + a, first[2] + b, first[3] + c, first[4] + d]
-                    if not np.isfinite(lqb):
+                    if not (lqb < log_q_span[1]):  # none (NaN), or at the largest Q
                         return False
-                    if lqb <= log_q_min:
+                    if lqb <= log_q_span[0]:
                         floor = True
                     else:
                         bounce = True
@@ -428,14 +436,15 @@ def _per_line(values, nodes, lines, lq, log_q_span, V, scratch, k_map):
     bounce line) on the centred 4 xi nodes (placed by ``lines[2:]``, from
     :func:`xi_stencils`), and the lines are summed with the stencil's weights into
     ``scratch``'s sums. Returns False (the caller interpolates in the common xi) where
-    the stencil is of one kind, a line has no bounce line value, or a cell is not
-    usable. Measured on 4,000 random one-stroke landings (README, "Lookup accuracy and
-    speed"): N p99 4.9 -> 2.1 % table only. (fastmath keeps NaN semantics, as in
+    :func:`_mixed_stencil` says no (one kind of line, a line without a bounce line
+    inside the table, fewer than 4 nodes on an axis read) or a cell is not usable.
+    Measured on 4,000 random one-stroke landings (README, "Lookup accuracy and speed"):
+    N p99 4.9 -> 2.1 % table only. (fastmath keeps NaN semantics, as in
     :func:`_accumulate`.)
     """
     lines_lqb, _, xi_index, xi_inv = lines
     w, first, cnt, _, acc, _ = scratch
-    if not _mixed_stencil(nodes, lines, log_q_span[0], V, scratch, k_map):
+    if not _mixed_stencil(nodes, lines, log_q_span, V, scratch, k_map):
         return False
     xn = nodes[0]
     nx = xn.shape[0]
@@ -508,18 +517,17 @@ def _pipeline_range(
 
     ``bt``, ``qb``, ``land`` are (values, ok, nodes) of the burst threshold, the bounce
     line and the landed-side table; ``grade`` the landed-side cells' ``lookup_grade``.
-    ``lines`` holds log Q of the stored bounce line of every (R, S, k, eta) line (the
-    table's smallest Q where every orifice lands; NaN for none) and
-    :func:`xi_stencils` of the xi nodes; with ``per_line``
-    a point whose stencil mixes those kinds of line is read line by line
-    (:func:`_per_line`; not with ``span_given``, whose points are on the xi nodes of
-    their own line). ``skip_rough``: leave points in rough cells NaN (they will be solved). Codes as
-    :class:`Source`. ``log_qb`` receives log Q of the bounce line at each
+    ``lines``: :func:`.coords.lines_log_bounce` of every (R, S, k, eta) line,
+    :func:`mixed_blocks` and :func:`xi_stencils` of the xi nodes. With ``per_line`` a
+    point whose stencil mixes kinds of line is read line by line (:func:`_per_line`).
+    Not with ``span_given`` (the inversion's plane): its points are placed on the xi
+    nodes of the bounce line interpolated to their row and read in that common xi, a
+    coarser read on mixed stencils, whose answers the inversion confirms by direct
+    solves. ``skip_rough``: leave points in rough cells NaN (they will be solved).
+    Codes as :class:`Source`. ``log_qb`` receives log Q of the bounce line at each
     point's (R, S, k, burst) (NaN if none). ``k_map``: as :func:`_interp_range`, for the
-    landed side (the burst threshold and the bounce line are interpolated in k itself:
-    in the stretched k, 40 of 2,000 random useful bags were flagged beyond the bounce
-    line instead of 27).
-    ``log_sk`` says whether the S and k columns
+    landed side only (the burst threshold and the bounce line are interpolated in k
+    itself: :data:`.coords.K_LOAD`). ``log_sk`` says whether the S and k columns
     of ``U`` are logarithms; ``log_q_span`` holds log Q of the table's smallest and
     largest orifices. With ``span_given`` the first column of ``U`` is not log Q but
     the fraction, in log Q, of the way from the line's bounce line (or the table's

@@ -18,9 +18,12 @@ the line (``Source.BOUNCES``: NaN, or solved directly with ``direct=True``). Lin
 no landing at all (a patch that never bursts) are NaN and flag their neighbourhood.
 
 Interpolation is 4-point (cubic Lagrange) along each axis in the axis's own coordinate
-(xi, log R, log S, linear k and burst), of log(N + 1), sigma, log(T1) and residual
-energy; a stencil that touches an unusable cell shifts along that axis or falls back to
-2 points (``Source.LINEAR``).
+(xi, log R, log S, k and burst; on the landed side k in the stretched coordinate of
+:func:`.coords.k_stretch`), of log(N + 1), sigma^2, log(T1) and residual energy; a
+stencil that touches an unusable cell shifts along that axis or falls back to 2 points
+(``Source.LINEAR``). Where the stencil mixes lines with a bounce line and lines on which
+every orifice lands, the landed side is read line by line, each line at the point's own
+orifice (:func:`.interpolation._per_line`).
 
 :meth:`Tables.invert` and the other inversions find the orifice and height parameters
 that meet design targets: first on the table, then polished by direct solves.
@@ -41,7 +44,14 @@ from ..core.limits import LOOKUP_TOLERANCE, USEFUL
 from ..core.report import plain
 from ..core.validation import DOMAIN, broadcast_inputs
 from ..solver import Status, solve_many
-from .coords import LOOKUP_VARS, axis_coordinate, k_map_of, landed_values, to_smooth
+from .coords import (
+    LOOKUP_VARS,
+    axis_coordinate,
+    k_map_of,
+    landed_values,
+    lines_log_bounce,
+    to_smooth,
+)
 from .grid import AXES, Grid
 from .interpolation import (
     _CHUNK,
@@ -124,7 +134,6 @@ class Stages(NamedTuple):
     b_max: float
     log_q_max: float
     log_sk: np.ndarray
-    k_map: np.ndarray
 
 
 class Tables:
@@ -178,9 +187,10 @@ class Tables:
         self._qb = stage(lqb[None, ..., None], dummy, R_nodes, S_nodes, k_nodes, eta_nodes)
         # each line's own bounce line and the xi nodes' stencils, for the per-line
         # read of mixed stencils
-        log_q_min = math.log(self.grid.axis("Q").values[0])
-        mixed = mixed_blocks(lqb, log_q_min)
-        self._lines = (np.ascontiguousarray(lqb), mixed, *xi_stencils(xi_nodes))
+        q_min = self.grid.axis("Q").values[0]
+        lines_lqb = lines_log_bounce(arrays["Q_bounce"], q_min)
+        mixed = mixed_blocks(lines_lqb, math.log(q_min))
+        self._lines = (lines_lqb, mixed, *xi_stencils(xi_nodes))
         # stage 2: the landed side over (xi, R, S, k, eta); only one-stroke landings
         # count. Packed one xi node at a time, so that the float64 intermediates stay
         # small (the same numbers as packing it whole)
@@ -257,7 +267,7 @@ class Tables:
         """The packed interpolation stages (for the build's cell check)."""
         return Stages(
             self._bt, self._qb, self._land, self._grade, self._b_max, self._log_q_max,
-            self._log_sk, self._k_map,
+            self._log_sk,
         )  # fmt: skip
 
     @property
