@@ -241,7 +241,8 @@ def _exit_brackets(
     beyond it (where it meets the bounce line or leaves the table), found by
     bisection; at most one row spacing past the table's end."""
     inner = 1 if end == 0 else len(run.lr) - 2
-    direction = math.copysign(1.0, run.lr[end] - run.lr[inner])
+    gap = run.lr[end] - run.lr[inner]
+    direction = math.copysign(1.0, gap) if gap != 0 else (-1.0 if end == 0 else 1.0)
     x_in = float(run.lr[inner]) if after is None else after + direction * _AFTER_STEP
     g_in = contour.value(run, g, x_in)
     if not np.isfinite(g_in):
