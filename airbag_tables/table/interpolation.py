@@ -147,8 +147,9 @@ def _lagrange(u, nodes, start, m, w):
 
 @njit(cache=True)
 def _lagrange_k(u, nodes, start, m, w, c):
-    """:func:`_lagrange` along k in the coordinate ``log(1 + c k)`` (:func:`.k_stretch`;
-    ``c = 0``: in k itself)."""
+    """:func:`_lagrange` in the coordinate ``log(1 + c u)``: along k, the stretched
+    coordinate of :func:`.k_stretch`; ``c = 0`` (plain k, and every other axis) is
+    :func:`_lagrange` itself."""
     if c == 0.0:
         _lagrange(u, nodes, start, m, w)
         return
@@ -295,10 +296,7 @@ def _interp_range(values, ok, nodes, U, out, source, p0, p1, scratch, k_map):
                 if m == 2:
                     all_cubic = False
                 first[ax], cnt[ax] = start, m
-                if ax == _K_AXIS:
-                    _lagrange_k(U[p, ax], nd, start, m, w[ax], c_k)
-                else:
-                    _lagrange(U[p, ax], nd, start, m, w[ax])
+                _lagrange_k(U[p, ax], nd, start, m, w[ax], c_k if ax == _K_AXIS else 0.0)
             if _accumulate(values, ok, first, cnt, w, acc, w32):
                 for q in range(nq):
                     out[p, q] = acc[q]
@@ -404,10 +402,8 @@ def _mixed_stencil(nodes, lines, log_q_span, V, scratch, k_map):
             return False
         else:
             first[ax], cnt[ax] = max(0, min(j - 1, n - 4)), 4
-            if ax == _K_AXIS:
-                _lagrange_k(u, nd, first[ax], 4, w[ax], k_stretch(V[0, _K_AXIS - 1], k_map))
-            else:
-                _lagrange(u, nd, first[ax], 4, w[ax])
+            c = k_stretch(V[0, _K_AXIS - 1], k_map) if ax == _K_AXIS else 0.0
+            _lagrange_k(u, nd, first[ax], 4, w[ax], c)
     floor = bounce = False
     for a in range(cnt[1]):
         for b in range(cnt[2]):
@@ -463,7 +459,7 @@ def _per_line(values, nodes, lines, lq, log_q_span, V, scratch, k_map):
                     id_ = first[4] + d
                     wl = wabc * w[4, d]
                     lqb = lines_lqb[ia, ib, ic, id_]
-                    xi = min(max((lq - lqb) / (lq_max - lqb), 0.0), 1.0)  # xi_of, clamped
+                    xi = min(max(xi_of(lq, lqb, lq_max), 0.0), 1.0)
                     j = xi_index[int(xi * bins)]
                     while j < nx - 2 and xn[j + 1] <= xi:
                         j += 1
