@@ -19,7 +19,7 @@ import build_tables
 from airbag_tables import Status, solve_many
 from airbag_tables.table.build import BuildError, build
 from airbag_tables.table.fingerprint import fingerprint
-from airbag_tables.table.grid import AXES, Grid
+from airbag_tables.table.grid import AXES, DEFAULT_GRID, Grid
 from airbag_tables.table.schema import FLOAT_VARS, INT_VARS, SCHEMA_VERSION
 
 from .conftest import check_rough_point_is_solved
@@ -31,6 +31,8 @@ SMALL = {
     "k": {"values": [0.0, 0.5]},
     "burst_psi": {"values": [0.0, 5.0]},
     "eta": {"values": [0.0, 0.5, 1.0]},
+    # the lookup side on loading nodes of its own (the default grid refines small S)
+    "S_line": {"values": [2.0, 4.0, 10.0, 30.0]},
 }
 SMALL_TOML = """
 [Q]
@@ -49,6 +51,8 @@ values = [0.0, 0.5]
 values = [0.0, 5.0]
 [eta]
 values = [0.0, 0.5, 1.0]
+[S_line]
+values = [2.0, 4.0, 10.0, 30.0]
 """
 
 
@@ -105,9 +109,10 @@ def test_file_is_self_describing_and_matches_direct_solves(small_table: Path) ->
         np.testing.assert_array_equal(ds.bounces.values.ravel(), ref.bounces)
         # the burst threshold: just below it the patch bursts, just above it never does
         bt = ds.burst_threshold_psi.values
-        assert ds.burst_threshold_psi.dims == ("R", "S", "k")
+        assert ds.burst_threshold_psi.dims == ("R", "S_line", "k")
+        np.testing.assert_array_equal(ds.S_line.values, grid.line_s)
         for i, j, m in [(0, 0, 0), (1, 1, 1), (3, 2, 0)]:
-            R, S, k = grid.axis("R").values[i], grid.axis("S").values[j], grid.axis("k").values[m]
+            R, S, k = grid.axis("R").values[i], grid.line_s[j], grid.axis("k").values[m]
             below = solve_many(2.0, R, S, k, bt[i, j, m] * (1 - 1e-6))
             above = solve_many(2.0, R, S, k, bt[i, j, m] * (1 + 1e-6))
             if above.status != Status.LANDED:  # (not a load that lands on the sealed spring)
@@ -116,7 +121,7 @@ def test_file_is_self_describing_and_matches_direct_solves(small_table: Path) ->
         # the bounce line: just above Q_bounce the load lands in one stroke, just below
         # it comes to rest first (an independent check of the build's bisection)
         qb = ds.Q_bounce.values
-        assert ds.Q_bounce.dims == ("R", "S", "k", "eta")
+        assert ds.Q_bounce.dims == ("R", "S_line", "k", "eta")
         b_max = grid.axis("burst_psi").values[-1]
 
         def line(idx):
@@ -124,7 +129,7 @@ def test_file_is_self_describing_and_matches_direct_solves(small_table: Path) ->
             burst = ds.eta.values[e] * min(bt[i, j, m], b_max)
             return (
                 grid.axis("R").values[i],
-                grid.axis("S").values[j],
+                grid.line_s[j],
                 grid.axis("k").values[m],
                 burst,
             )
@@ -295,6 +300,10 @@ def test_dask_local_cluster_equals_loky(small_table: Path, tmp_path: Path) -> No
         ("[Q]\nvalues = [0.0, 1.0]\nscale = 'log'\n", "log-scale axis needs values > 0"),
         ("[Q\n", "not valid TOML"),
         ("[eta]\nvalues = [0.0, 0.5]\n", "grid axis 'eta': values must increase strictly"),
+        ("[S_line]\nvalues = [1.5, 3.0, 30.0]\n", "S axis's first value 1.5 to its last 40"),
+        ("[S_line]\nvalues = [1.5, 3.0, 3.0, 40.0]\n", "grid axis 'S_line': values must increase"),
+        ("[S_line]\nrefine_below = 'low'\n", "`refine_below` must be a number"),
+        ("[S_line]\nnum = 30\n", "grid axis 'S_line': expected a table with `values`"),
     ],
 )
 def test_bad_grid_spec_is_a_clear_error(toml, fragment, tmp_path, capsys) -> None:
@@ -306,6 +315,28 @@ def test_bad_grid_spec_is_a_clear_error(toml, fragment, tmp_path, capsys) -> Non
     assert fragment in err
     assert "Traceback" not in err
     assert not (tmp_path / "x.h5").exists()
+
+
+def test_lookup_side_loading_nodes_refine_the_s_axis_below_the_given_loading() -> None:
+    # the S axis's nodes, and the midpoint (in log S) of every interval ending at or
+    # below refine_below; the grid cubes keep the S axis
+    spec = {"S": {"start": 1.5, "stop": 40.0, "num": 13}, "S_line": {"refine_below": 4.5}}
+    grid = Grid.from_spec(spec)
+    s = np.geomspace(1.5, 40.0, 13)
+    assert grid.axis("S").array == pytest.approx(s, rel=1e-12)
+    n_refined = int(np.sum(s[1:] <= 4.5))
+    assert n_refined == 4
+    mids = np.sqrt(s[:n_refined] * s[1 : n_refined + 1])
+    assert grid.line_s == pytest.approx(np.sort(np.concatenate([s, mids])), rel=1e-12)
+    assert grid.line_shape == (29, len(s) + n_refined, 5, 11)
+    assert grid.shape[2] == len(s)
+    # the nodes survive the file's JSON, and a grid without refinement has the S axis
+    assert Grid.from_json(grid.to_json()).line_s.tolist() == grid.line_s.tolist()
+    plain = Grid.from_spec({**spec, "S_line": {"refine_below": 1.0}})
+    assert plain.line_s.tolist() == plain.axis("S").array.tolist()
+    assert Grid.from_json(plain.to_json()) == plain
+    # the default grid: 25 S nodes for the cubes, 33 for the lookup side
+    assert (len(DEFAULT_GRID.axis("S").values), len(DEFAULT_GRID.line_s)) == (25, 33)
 
 
 def test_existing_table_of_another_grid_is_not_overwritten(small_table, tmp_path, capsys) -> None:

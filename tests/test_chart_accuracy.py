@@ -39,7 +39,7 @@ def tables():
 @functools.cache  # both tests read the same planes
 def _chart_errors(tables, S: float, k: float, burst_psi: float) -> dict[str, np.ndarray]:
     QQ, RR, res = data_chart_values(tables, S, k, burst_psi, resolution=90)
-    nodes = tables.grid.axis("S").array
+    nodes = tables.grid.line_s  # the lookup side's loading nodes
     assert np.min(np.abs(np.log(nodes / S))) > 0.01  # between nodes
     sol = solve_many(QQ, RR, S, k, burst_psi)
     lo, hi = CHART_N_RANGE

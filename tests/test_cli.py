@@ -183,6 +183,8 @@ def test_info_and_history(capsys, tmp_path) -> None:
     assert main(["info", "--json"]) == 0
     info = _json(capsys)
     assert info["axes"]["S"]["points"] == 25
+    ds = open_tables().dataset
+    assert info["lookup_nodes"] == {"xi": ds.sizes["xi"], "S_line": 33, "eta": ds.sizes["eta"]}
     assert info["fingerprint"] == info["code_fingerprint"] == fingerprint()
     assert info["current"] is True
     # the check counts, against the stored grades

@@ -56,7 +56,8 @@ def test_lookup_reproduces_the_landed_table_nodes(tables) -> None:
     n_valid = 0
     for line in lines:
         i, j, m, e = line
-        R, S, k = (DEFAULT_GRID.axis(a).values[n] for a, n in zip("RSk", (i, j, m), strict=True))
+        R, k = DEFAULT_GRID.axis("R").values[i], DEFAULT_GRID.axis("k").values[m]
+        S = DEFAULT_GRID.line_s[j]  # the lookup side's loading nodes
         b = ds.eta.values[e] * min(bt[i, j, m], b_max)
         q = qb[tuple(line)]
         Q = np.minimum(q * (q_max / q) ** ds.xi.values, q_max)
@@ -64,9 +65,12 @@ def test_lookup_reproduces_the_landed_table_nodes(tables) -> None:
         sel = (slice(None), *line)
         ok = res.valid
         n_valid += int(ok.sum())
-        for name in ("N", "sigma", "T1"):
+        # sigma at the bounce line (xi = 0) goes as a square root of the distance from
+        # it: the float32 storage of the bounce line (log Q_b to about 3e-8) moves it by
+        # up to a few 1e-6 there
+        for name, atol in (("N", 1e-6), ("sigma", 5e-6), ("T1", 1e-6)):
             np.testing.assert_allclose(
-                getattr(res, name)[ok], ds[f"{name}_landed"].values[sel][ok], rtol=2e-6, atol=1e-6
+                getattr(res, name)[ok], ds[f"{name}_landed"].values[sel][ok], rtol=2e-6, atol=atol
             )
     assert n_valid > 0.5 * len(lines) * ds.sizes["xi"]
 

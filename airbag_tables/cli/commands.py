@@ -362,6 +362,12 @@ def run_info(args: argparse.Namespace) -> ExitCode:
         a.name: {"from": a.values[0], "to": a.values[-1], "points": len(a.values), "scale": a.scale}
         for a in tables.grid.axes
     }
+    # the lookup side's own nodes: landed-side orifice and burst coordinates, loading
+    lookup_nodes = {
+        "xi": len(tables.grid.xi),
+        "S_line": len(tables.grid.line_s),
+        "eta": len(tables.grid.eta),
+    }
     if args.json:
         print(
             json.dumps(
@@ -369,6 +375,7 @@ def run_info(args: argparse.Namespace) -> ExitCode:
                     "path": str(tables.path),
                     "cells": tables.grid.size,
                     "axes": axes,
+                    "lookup_nodes": lookup_nodes,
                     "solver": json.loads(tables.attrs["solver"]),
                     "lookup_check": tables.lookup_check,
                     **validity,
@@ -386,6 +393,10 @@ def run_info(args: argparse.Namespace) -> ExitCode:
         print(
             f"  {name:<10} {a['from']:>8g} to {a['to']:<8g} {a['points']:3d} points, {a['scale']}"
         )
+    print(
+        f"  lookup side: {lookup_nodes['xi']} xi, {lookup_nodes['S_line']} S "
+        f"(the S axis refined at small S), {lookup_nodes['eta']} eta nodes"
+    )
     state = (
         "matches the installed code"
         if validity["current"]

@@ -24,6 +24,7 @@ _GLOSSARY: dict[str, tuple[str, str]] = {
         "orifice parameter of the bounce line (smallest Q landing in one stroke), over eta",
     ),
     "xi": ("1", "landed-side orifice coordinate log(Q/Q_bounce) / log(Q_max/Q_bounce)"),
+    "S_line": ("1", "bag-loading parameter S at the lookup side's nodes (the S axis, refined)"),
     "eta": ("1", "lookup burst coordinate burst_psi / min(burst_threshold_psi, burst_psi max)"),
     "burst_threshold_psi": ("psi", "largest patch burst pressure that still bursts"),
     "N_landed": ("g", "peak retardation on the landed side of the bounce line"),

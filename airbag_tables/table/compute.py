@@ -44,6 +44,7 @@ from .schema import (
     LANDED_DIMS,
     LANDED_VARS,
     LINE_DIMS,
+    LOOKUP_LAYOUT,
     SCHEMA_VERSION,
 )
 
@@ -96,8 +97,9 @@ def solve_block(
 
 
 def burst_thresholds(grid: Grid) -> np.ndarray:
-    """Largest bursting patch pressure [psi] at every (R, S, k) node, shape (R, S, k)."""
-    R, S, k = np.meshgrid(*(grid.axis(a).array for a in ("R", "S", "k")), indexing="ij")
+    """Largest bursting patch pressure [psi] at every (R, S_line, k) node of the lookup
+    side, shape (R, S_line, k)."""
+    R, S, k = np.meshgrid(grid.axis("R").array, grid.line_s, grid.axis("k").array, indexing="ij")
     out = np.empty(R.size)
     burst_threshold(R.ravel(), S.ravel(), k.ravel(), RTOL, ATOL, out)
     return out.reshape(R.shape)
@@ -317,8 +319,13 @@ def to_dataset(grid: Grid, arrays: dict[str, np.ndarray]) -> Any:
         data[name] = (GRID_DIMS, arrays[name].reshape(grid.shape), attrs)
     coords["xi"] = ("xi", np.asarray(grid.xi), variable_attrs("xi"))
     coords["eta"] = ("eta", grid.eta, variable_attrs("eta"))
+    coords["S_line"] = (
+        "S_line",
+        grid.line_s,
+        {**variable_attrs("S_line"), "interpolation_scale": grid.axis("S").scale},
+    )
     data["burst_threshold_psi"] = (
-        ("R", "S", "k"),
+        LOOKUP_LAYOUT["burst_threshold_psi"],
         arrays["burst_threshold_psi"],
         variable_attrs("burst_threshold_psi"),
     )

@@ -24,13 +24,19 @@ range::
     [eta]               # the lookup table's burst coordinate, nodes in [0, 1]
     num = 11            # (or `values`; left out: the burst axis over its largest value)
 
-Axes left out of the file take the default grid's values.
+    [S_line]            # the lookup table's loading nodes (left out: the S axis)
+    refine_below = 4.5  # the S axis and the midpoints of its intervals up to S = 4.5
+                        # (or `values`, from the S axis's first value to its last)
+
+Axes left out of the file take the default grid's values (a file that gives ``S`` but
+not ``S_line`` gets the default refinement of its own S axis).
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
+import math
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
@@ -59,6 +65,9 @@ DEFAULT_SPEC: dict[str, dict[str, Any]] = {
     # lookup table: burst coordinate nodes; finer than the burst axis because the peak
     # retardation changes branch (peak at the burst, or later) along it
     "eta": {"num": 11},
+    # lookup table: loading nodes, the S axis with its intervals halved below S = 4.5
+    # (see _line_s_from_spec)
+    "S_line": {"refine_below": 4.5},
 }
 
 #: A small grid over the same ranges, for quick runs and tests.
@@ -70,6 +79,7 @@ QUICK_SPEC: dict[str, dict[str, Any]] = {
     "burst_psi": {"start": 0.0, "stop": 10.0, "num": 2, "scale": "linear"},
     "xi": {"num": 9, "power": 2.0},
     "eta": {"num": 2},
+    "S_line": {"refine_below": 0.0},
 }
 
 
@@ -182,6 +192,61 @@ def _unit_nodes_from_spec(spec: Any, name: str = "xi") -> tuple[float, ...]:
     return tuple(float(v) for v in xi)
 
 
+def _line_s_from_spec(spec: Any, s_axis: Axis) -> tuple[float, ...] | None:
+    """The lookup table's loading nodes from ``[S_line]``; None where they are the S axis.
+
+    ``refine_below = x`` adds the midpoint (in the S axis's scale) of every interval of
+    the S axis that ends at or below ``x``. Heavily loaded bags (small S) bottom on the
+    ground, and there the bounce line rises steeply out of the table's smallest orifice
+    from one S node to the next, so the table's own error in S is largest there: with
+    the default grid's 25 S nodes, 58 % of random useful bags with 1.5 <= S < 2 are off
+    by more than 0.5 % in N, table only, against 3 % at larger S. Halved below 4.5
+    (8 more nodes), measured on 4,000 random useful bags (table only): N p99
+    2.48 -> 1.29 %, sigma p99 0.056 -> 0.030; on 4,000 random landings with
+    3 <= N <= 25 g: N p99 1.62 -> 1.23 %, sigma p99 0.0155 -> 0.0091. The grid cubes
+    keep the S axis: the lines cost a few solves each, the cubes' rebounding cells
+    hundreds of steps.
+    """
+    where = "grid axis 'S_line'"
+    if not isinstance(spec, dict) or set(spec) - {"values", "refine_below"} or len(spec) != 1:
+        msg = f"{where}: expected a table with `values` or `refine_below`, got {spec!r}"
+        raise ValueError(msg)
+    s = s_axis.array
+    if "refine_below" in spec:
+        top = spec["refine_below"]
+        if isinstance(top, bool) or not isinstance(top, int | float) or not math.isfinite(top):
+            msg = f"{where}: `refine_below` must be a number (an S value), got {top!r}"
+            raise ValueError(msg)
+        ends = np.flatnonzero(s[1:] <= top)
+        if ends.size == 0:
+            return None
+        a, b = s[ends], s[ends + 1]
+        mids = np.sqrt(a * b) if s_axis.scale == "log" else 0.5 * (a + b)
+        values = np.sort(np.concatenate([s, np.round(mids, 12)]))
+    else:
+        try:
+            values = np.asarray(spec["values"], dtype=np.float64)
+        except (TypeError, ValueError):
+            msg = f"{where}: `values` must be a list of numbers, got {spec['values']!r}"
+            raise ValueError(msg) from None
+        if (
+            values.ndim != 1
+            or values.size < 2
+            or not np.all(np.isfinite(values))
+            or np.any(np.diff(values) <= 0)
+            or values[0] != s[0]
+            or values[-1] != s[-1]
+        ):
+            msg = (
+                f"{where}: values must increase strictly from the S axis's first value "
+                f"{float(s[0])!r} to its last {float(s[-1])!r}, got {values.tolist()}"
+            )
+            raise ValueError(msg)
+    if values.size == s.size and np.array_equal(values, s):
+        return None
+    return tuple(float(v) for v in values)
+
+
 @dataclass(frozen=True)
 class Grid:
     """The five axes of a chart database, and the landed-side axis of its lookup table.
@@ -199,6 +264,7 @@ class Grid:
     axes: tuple[Axis, ...]
     xi: tuple[float, ...] = ()
     eta_nodes: tuple[float, ...] | None = None
+    s_line_nodes: tuple[float, ...] | None = None
 
     @classmethod
     def from_spec(cls, spec: dict[str, Any], base: dict[str, Any] | None = None) -> Grid:
@@ -221,16 +287,22 @@ class Grid:
             For an unknown axis, an empty, unsorted or duplicate-valued axis, or values
             outside the model's domain.
         """
-        unknown = set(spec) - {*AXES, "xi", "eta"}
+        known = [*AXES, "xi", "eta", "S_line"]
+        unknown = set(spec) - set(known)
         if unknown:
-            msg = f"unknown grid axes {sorted(unknown)}; the axes are {[*AXES, 'xi', 'eta']}"
+            msg = f"unknown grid axes {sorted(unknown)}; the axes are {known}"
             raise ValueError(msg)
         merged = dict(DEFAULT_SPEC if base is None else base)
         merged.update(spec)
         axes = tuple(_axis_from_spec(name, merged[name]) for name in AXES)
         xi = _unit_nodes_from_spec(merged.get("xi", DEFAULT_SPEC["xi"]))
         eta = _unit_nodes_from_spec(merged["eta"], "eta") if "eta" in merged else None
-        return cls(axes, xi, eta)
+        s_line = merged.get("S_line")
+        if s_line is not None and "values" in s_line and "S_line" not in spec:
+            # explicit nodes of the base grid do not fit a file's own S axis
+            s_line = DEFAULT_SPEC["S_line"]
+        s_nodes = None if s_line is None else _line_s_from_spec(s_line, axes[AXES.index("S")])
+        return cls(axes, xi, eta, s_nodes)
 
     @classmethod
     def from_toml(cls, path: str | Path) -> Grid:
@@ -274,6 +346,9 @@ class Grid:
         spec["xi"] = {"values": list(self.xi)}
         if self.eta_nodes is not None:
             spec["eta"] = {"values": list(self.eta_nodes)}
+        # written out even where the nodes are the S axis's: read back, a spec without
+        # them would take the default refinement
+        spec["S_line"] = {"values": list(self.line_s)}
         return json.dumps(spec, sort_keys=True, separators=(",", ":"))
 
     @property
@@ -295,9 +370,18 @@ class Grid:
         return b / b[-1] if b[-1] > 0 else np.zeros_like(b)
 
     @property
+    def line_s(self) -> np.ndarray:
+        """The lookup table's loading nodes: the S axis, refined where ``[S_line]`` says
+        (the default grid's below S = 4.5). The burst threshold, the bounce line and the
+        landed side are tabulated on them; the grid cubes on the S axis."""
+        if self.s_line_nodes is not None:
+            return np.asarray(self.s_line_nodes, dtype=np.float64)
+        return self.axis("S").array
+
+    @property
     def line_shape(self) -> tuple[int, ...]:
-        """Shape of the (R, S, k, eta) lines of the lookup table along Q."""
-        return (*self.shape[1:4], len(self.eta))
+        """Shape of the (R, S_line, k, eta) lines of the lookup table along Q."""
+        return (self.shape[1], len(self.line_s), self.shape[3], len(self.eta))
 
     @property
     def n_lines(self) -> int:
@@ -308,7 +392,7 @@ class Grid:
         """R, S, k and ``eta * b_max`` (as burst_psi) of the lines ``start:stop``, C order."""
         idx = np.unravel_index(np.arange(start, stop), self.line_shape)
         b_max = self.axis("burst_psi").values[-1]
-        nodes = [self.axis("R").array, self.axis("S").array, self.axis("k").array,
+        nodes = [self.axis("R").array, self.line_s, self.axis("k").array,
                  self.eta * b_max]  # fmt: skip
         names = ("R", "S", "k", "burst_psi")
         return {n: v[i] for n, v, i in zip(names, nodes, idx, strict=True)}

@@ -163,8 +163,12 @@ class Tables:
         self._dataset = dataset
         self.grid = Grid.from_json(self.attrs["grid_spec"])
         R_nodes, S_nodes, k_nodes = (
-            np.ascontiguousarray(axis_coordinate(self.grid, a, self.grid.axis(a).array))
-            for a in ("R", "S", "k")
+            np.ascontiguousarray(axis_coordinate(self.grid, a, x))
+            for a, x in (
+                ("R", self.grid.axis("R").array),
+                ("S", self.grid.line_s),
+                ("k", self.grid.axis("k").array),
+            )
         )
         eta_nodes = np.ascontiguousarray(self.grid.eta)
         xi_nodes = np.asarray(self.grid.xi, dtype=np.float64)

@@ -18,20 +18,21 @@ from typing import Any
 import numpy as np
 
 #: Version of the table layout; bump when variables, dimensions or meanings change.
-SCHEMA_VERSION: int = 2
+SCHEMA_VERSION: int = 3
 
 #: Dimensions of the grid cubes.
 GRID_DIMS: tuple[str, ...] = ("Q", "R", "S", "k", "burst_psi")
-#: Dimensions of the bounce line (one line along Q per (R, S, k, eta)).
-LINE_DIMS: tuple[str, ...] = ("R", "S", "k", "eta")
+#: Dimensions of the bounce line (one line along Q per (R, S_line, k, eta)): the lookup
+#: side's loading nodes ``S_line`` are the S axis refined at small S (:mod:`.grid`).
+LINE_DIMS: tuple[str, ...] = ("R", "S_line", "k", "eta")
 #: Dimensions of the landed-side lookup table.
 LANDED_DIMS: tuple[str, ...] = ("xi", *LINE_DIMS)
 #: Dimensions of ``lookup_grade``: the cells between the lookup table's nodes.
-CELL_DIMS: tuple[str, ...] = ("xi_cell", "R_cell", "S_cell", "k_cell", "eta_cell")
+CELL_DIMS: tuple[str, ...] = tuple(f"{d}_cell" for d in LANDED_DIMS)
 
 #: What a lookup and the inversions read: variable -> dimensions.
 LOOKUP_LAYOUT: dict[str, tuple[str, ...]] = {
-    "burst_threshold_psi": ("R", "S", "k"),
+    "burst_threshold_psi": ("R", "S_line", "k"),
     "Q_bounce": LINE_DIMS,
     "N_landed": LANDED_DIMS,
     "sigma_landed": LANDED_DIMS,
@@ -68,6 +69,7 @@ def encoding(grid: Any) -> dict[str, dict[str, Any]]:
     chunks = (q, r, s, 1, 1)
     gz = {"compression": "gzip", "compression_opts": 4, "shuffle": True}
     enc = {name: {**gz, "chunksizes": chunks} for name in FLOAT_VARS + INT_VARS}
+    s = len(grid.line_s)
     enc["Q_bounce"] = {**gz, "chunksizes": (r, s, 1, 1)}
     enc["burst_threshold_psi"] = {**gz}
     for name in (*LANDED_VARS, "status_landed"):
@@ -124,6 +126,7 @@ def dimension_sizes(grid: Any) -> dict[str, int]:
     sizes = dict(zip(GRID_DIMS, grid.shape, strict=True))
     sizes["xi"] = len(grid.xi)
     sizes["eta"] = len(grid.eta)
+    sizes["S_line"] = len(grid.line_s)
     for name in LANDED_DIMS:
         sizes[f"{name}_cell"] = max(sizes[name] - 1, 1)
     return sizes
