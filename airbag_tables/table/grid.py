@@ -203,9 +203,13 @@ def _line_s_from_spec(spec: Any, s_axis: Axis) -> tuple[float, ...] | None:
     by more than 0.5 % in N, table only, against 3 % at larger S. Halved below 4.5
     (8 more nodes), measured on 4,000 random useful bags (table only): N p99
     2.48 -> 1.29 %, sigma p99 0.056 -> 0.030; on 4,000 random landings with
-    3 <= N <= 25 g: N p99 1.62 -> 1.23 %, sigma p99 0.0155 -> 0.0091. The grid cubes
-    keep the S axis: the lines cost a few solves each, the cubes' rebounding cells
-    hundreds of steps.
+    3 <= N <= 25 g: N p99 1.62 -> 1.23 %, sigma p99 0.0155 -> 0.0091. Halved further
+    up, below 7 or 11 (3 and 6 more nodes): N p99 1.22 and 1.20 %, useful bags 1.30 %
+    both, no gain; quartered below 2.3 (6 more): useful bags 1.29 -> 1.20 %, a fifth of
+    those with S < 2 still off by more than 0.5 % (the error there converges at first
+    order: a kink across the stencil, not resolution). The grid cubes keep the S axis: the lines cost a few solves each,
+    the cubes' rebounding cells hundreds of steps (the whole S axis halved below 4.5,
+    cubes included, built in 122 s instead of 103 s).
     """
     where = "grid axis 'S_line'"
     if not isinstance(spec, dict) or set(spec) - {"values", "refine_below"} or len(spec) != 1:
