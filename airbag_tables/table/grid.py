@@ -207,10 +207,10 @@ def _line_s_from_spec(spec: Any, s_axis: Axis) -> tuple[float, ...] | None:
     up, below 7 or 11 (3 and 6 more nodes): N p99 1.22 and 1.20 %, useful bags 1.30 %
     both, no gain; quartered below 2.3 (6 more): useful bags 1.29 -> 1.20 %, a fifth of
     those with S < 2 still off by more than 0.5 % (the error there converges at first
-    order: a kink across the stencil, not resolution). The grid cubes keep the S axis: the lines cost a few solves each,
-    the cubes' rebounding cells hundreds of steps (the whole S axis halved below 4.5,
-    cubes included, built in 122 s instead of 103 s).
-    """
+    order: a kink across the stencil, not resolution). The grid cubes keep the S axis:
+    the lines cost a few solves each, the cubes' rebounding cells hundreds of steps
+    (the whole S axis halved below 4.5, cubes included, built in 122 s instead of
+    103 s)."""
     where = "grid axis 'S_line'"
     if not isinstance(spec, dict) or set(spec) - {"values", "refine_below"} or len(spec) != 1:
         msg = f"{where}: expected a table with `values` or `refine_below`, got {spec!r}"
