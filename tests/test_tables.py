@@ -336,7 +336,9 @@ def test_mixed_stencils_are_read_line_by_line(tables) -> None:
     # the stored bounce lines), nearly all of them (a few fall back where a cell is not
     # usable), every other point is read exactly as before, and against direct solves
     # the N error of the per-line read is well below the common-xi read's (measured:
-    # 32 % of the points, p99 6.1 -> 2.8 %).
+    # 29 % of the points, p99 8.5 -> 2.1 %), and so is sigma's, continued by odd
+    # reflection beyond a line's bounce line (p99 0.034 -> 0.0087; held at the bounce
+    # line instead, as N is: 0.041).
     from airbag_tables.table.coords import axis_coordinate
 
     from .sampling import region_sample
@@ -359,3 +361,6 @@ def test_mixed_stencils_are_read_line_by_line(tables) -> None:
     np.testing.assert_array_equal(lines[valid & ~expected], common[valid & ~expected])
     assert np.percentile(err_lines, 99) < 0.035
     assert np.percentile(err_lines, 99) < 0.5 * np.percentile(err_common, 99)
+    sig_lines = np.abs(lines[changed, 1] - sol.sigma[changed])
+    sig_common = np.abs(common[changed, 1] - sol.sigma[changed])
+    assert np.percentile(sig_lines, 99) < 0.5 * np.percentile(sig_common, 99)

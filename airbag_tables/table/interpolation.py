@@ -419,6 +419,30 @@ def _mixed_stencil(nodes, lines, log_q_span, V, scratch, k_map):
     return floor and bounce
 
 
+@njit(cache=True)
+def _xi_place(xi, xn, xi_index, xi_inv, out):
+    """Place ``xi`` on the xi nodes ``xn`` for :func:`_per_line`: the node it lies on
+    (``out`` = 1, 0, 0, 0), or the centred 4-node stencil's Lagrange weights in ``out``.
+    Returns the stencil's first node."""
+    nx = xn.shape[0]
+    j = xi_index[int(xi * (xi_index.shape[0] - 1))]
+    while j < nx - 2 and xn[j + 1] <= xi:
+        j += 1
+    if xi - xn[j] <= _ON_NODE or xn[j + 1] - xi <= _ON_NODE:
+        out[0], out[1], out[2], out[3] = 1.0, 0.0, 0.0, 0.0
+        return j if xi - xn[j] <= _ON_NODE else j + 1
+    x0 = max(0, min(j - 1, nx - 4))
+    d0, d1 = xi - xn[x0], xi - xn[x0 + 1]
+    d2, d3 = xi - xn[x0 + 2], xi - xn[x0 + 3]
+    d01, d23 = d0 * d1, d2 * d3
+    inv = xi_inv[x0]
+    out[0] = d1 * d23 * inv[0]
+    out[1] = d0 * d23 * inv[1]
+    out[2] = d01 * d3 * inv[2]
+    out[3] = d01 * d2 * inv[3]
+    return x0
+
+
 @njit(cache=True, fastmath={"contract", "reassoc", "arcp"})
 def _per_line(values, nodes, lines, lq, log_q_span, V, scratch, k_map):
     """The landed side at log Q ``lq`` read line by line, where the stencil mixes kinds.
@@ -428,14 +452,22 @@ def _per_line(values, nodes, lines, lq, log_q_span, V, scratch, k_map):
     every orifice of the table lands (their stored bounce line ``lines[0]`` is the
     table's smallest Q; ``lines[1]`` from :func:`mixed_blocks` says at one look where
     the stencil may mix them), one common xi is a different orifice on each kind of line:
-    there each line is read at the point's own orifice in its own xi (0 beyond its
-    bounce line) on the centred 4 xi nodes (placed by ``lines[2:]``, from
-    :func:`xi_stencils`), and the lines are summed with the stencil's weights into
-    ``scratch``'s sums. Returns False (the caller interpolates in the common xi) where
+    there each line is read at the point's own orifice in its own xi on the centred 4
+    xi nodes (placed by ``lines[2:]``, from :func:`xi_stencils`, in :func:`_xi_place`),
+    and the lines are summed with the stencil's weights into ``scratch``'s sums.
+
+    Beyond a line's bounce line (its xi < 0: no landing there) N, T1 and E_res are
+    taken at the bounce line, and sigma^2, the impact kinetic energy, which falls to 0
+    there about linearly in xi, is continued by odd reflection about it:
+    ``2 u(0) - u(-xi)`` (held at the bounce line where ``u(-xi)`` touches an unusable
+    cell). Measured with the table's 33 S nodes, table only: sigma p99
+    0.0091 -> 0.0058 on 4,000 random one-stroke landings with 3-25 g, 0.030 -> 0.016
+    on 4,000 random useful bags (README, "Lookup accuracy and speed").
+
+    Returns False (the caller interpolates in the common xi) where
     :func:`_mixed_stencil` says no (one kind of line, a line without a bounce line
     inside the table, fewer than 4 nodes on an axis read) or a cell is not usable.
-    Measured on 4,000 random one-stroke landings (README, "Lookup accuracy and speed"):
-    N p99 4.9 -> 2.1 % table only. (fastmath keeps NaN semantics, as in
+    Per line, N p99 went 4.9 -> 2.1 % (same points, 25 S nodes). (fastmath: as in
     :func:`_accumulate`.)
     """
     lines_lqb, _, xi_index, xi_inv = lines
@@ -443,9 +475,8 @@ def _per_line(values, nodes, lines, lq, log_q_span, V, scratch, k_map):
     if not _mixed_stencil(nodes, lines, log_q_span, V, scratch, k_map):
         return False
     xn = nodes[0]
-    nx = xn.shape[0]
-    bins = xi_index.shape[0] - 1
     lq_max = log_q_span[1]
+    wx = w[0]  # the xi weights of each line (the stencil's own xi axis is not read here)
     s0 = s1 = s2 = s3 = 0.0
     for a in range(cnt[1]):
         ia = first[1] + a
@@ -458,32 +489,30 @@ def _per_line(values, nodes, lines, lq, log_q_span, V, scratch, k_map):
                 for d in range(cnt[4]):
                     id_ = first[4] + d
                     wl = wabc * w[4, d]
-                    lqb = lines_lqb[ia, ib, ic, id_]
-                    xi = min(max(xi_of(lq, lqb, lq_max), 0.0), 1.0)
-                    j = xi_index[int(xi * bins)]
-                    while j < nx - 2 and xn[j + 1] <= xi:
-                        j += 1
-                    if xi - xn[j] <= _ON_NODE or xn[j + 1] - xi <= _ON_NODE:
-                        row = values[j if xi - xn[j] <= _ON_NODE else j + 1, ia, ib, ic, id_]
+                    xi = xi_of(lq, lines_lqb[ia, ib, ic, id_], lq_max)
+                    if xi < 0.0:  # beyond the line's bounce line
+                        row = values[0, ia, ib, ic, id_]
                         s0 += wl * row[0]
-                        s1 += wl * row[1]
                         s2 += wl * row[2]
                         s3 += wl * row[3]
+                        x0 = _xi_place(min(-xi, 1.0), xn, xi_index, xi_inv, wx)
+                        mirror = 0.0
+                        for e in range(4):
+                            if wx[e] != 0.0:
+                                mirror += wx[e] * values[x0 + e, ia, ib, ic, id_][1]
+                        # (a mirror image on an unusable cell: held at the bounce line)
+                        u = 2.0 * row[1] - mirror if np.isfinite(mirror) else row[1]
+                        s1 += wl * u
                         continue
-                    x0 = max(0, min(j - 1, nx - 4))
-                    d0, d1 = xi - xn[x0], xi - xn[x0 + 1]
-                    d2, d3 = xi - xn[x0 + 2], xi - xn[x0 + 3]
-                    d01, d23 = d0 * d1, d2 * d3
-                    inv = xi_inv[x0]
-                    for e, we in enumerate(
-                        (d1 * d23 * inv[0], d0 * d23 * inv[1], d01 * d3 * inv[2], d01 * d2 * inv[3])
-                    ):
-                        row = values[x0 + e, ia, ib, ic, id_]
-                        we *= wl
-                        s0 += we * row[0]
-                        s1 += we * row[1]
-                        s2 += we * row[2]
-                        s3 += we * row[3]
+                    x0 = _xi_place(min(xi, 1.0), xn, xi_index, xi_inv, wx)
+                    for e in range(4):
+                        if wx[e] != 0.0:
+                            row = values[x0 + e, ia, ib, ic, id_]
+                            we = wl * wx[e]
+                            s0 += we * row[0]
+                            s1 += we * row[1]
+                            s2 += we * row[2]
+                            s3 += we * row[3]
     acc[0], acc[1], acc[2], acc[3] = s0, s1, s2, s3
     for q in range(4):  # noqa: SIM110 (a loop: numba compiles no generators here)
         if not np.isfinite(acc[q]):
