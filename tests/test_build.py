@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import hashlib
+import json
 import os
 import signal
 import subprocess
@@ -302,8 +303,9 @@ def test_dask_local_cluster_equals_loky(small_table: Path, tmp_path: Path) -> No
         ("[eta]\nvalues = [0.0, 0.5]\n", "grid axis 'eta': values must increase strictly"),
         ("[S_line]\nvalues = [1.5, 3.0, 30.0]\n", "S axis's first value 1.5 to its last 40"),
         ("[S_line]\nvalues = [1.5, 3.0, 3.0, 40.0]\n", "grid axis 'S_line': values must increase"),
-        ("[S_line]\nrefine_below = 'low'\n", "`refine_below` must be a number"),
+        ("[S_line]\nrefine_below = 'low'\n", "`refine_below` must be a finite number"),
         ("[S_line]\nnum = 30\n", "grid axis 'S_line': expected a table with `values`"),
+        ("S_line = 4.5\n", "grid axis 'S_line': expected a table with `values`"),
     ],
 )
 def test_bad_grid_spec_is_a_clear_error(toml, fragment, tmp_path, capsys) -> None:
@@ -331,10 +333,26 @@ def test_lookup_side_loading_nodes_refine_the_s_axis_below_the_given_loading() -
     assert grid.line_shape == (29, len(s) + n_refined, 5, 11)
     assert grid.shape[2] == len(s)
     # the nodes survive the file's JSON, and a grid without refinement has the S axis
-    assert Grid.from_json(grid.to_json()).line_s.tolist() == grid.line_s.tolist()
+    again = Grid.from_json(grid.to_json())
+    assert again.line_s.tolist() == grid.line_s.tolist()
+    assert again.digest == grid.digest
     plain = Grid.from_spec({**spec, "S_line": {"refine_below": 1.0}})
     assert plain.line_s.tolist() == plain.axis("S").array.tolist()
+    assert plain.s_line_nodes is None
     assert Grid.from_json(plain.to_json()) == plain
+    # a file that gives S but not S_line gets the default refinement of its own S axis,
+    # also over a base grid with explicit nodes (which fit another S axis)
+    own = Grid.from_spec({"S": spec["S"]}, base=json.loads(DEFAULT_GRID.to_json()))
+    assert own.line_s.tolist() == grid.line_s.tolist()
+    kept = Grid.from_spec({"k": {"values": [0.0]}}, base=json.loads(DEFAULT_GRID.to_json()))
+    assert kept.line_s.tolist() == DEFAULT_GRID.line_s.tolist()
+    # one S node, and a linear S axis (midpoints in S itself)
+    one = Grid.from_spec({"S": {"values": [5.0]}})
+    assert one.line_s.tolist() == [5.0]
+    assert Grid.from_json(one.to_json()) == one
+    lin = Grid.from_spec({"S": {"values": [2.0, 4.0, 8.0], "scale": "linear"}})
+    assert lin.line_s.tolist() == [2.0, 3.0, 4.0, 8.0]
+    assert Grid.from_json(lin.to_json()).digest == lin.digest
     # the default grid: 25 S nodes for the cubes, 33 for the lookup side
     assert (len(DEFAULT_GRID.axis("S").values), len(DEFAULT_GRID.line_s)) == (25, 33)
 

@@ -66,8 +66,8 @@ def test_lookup_reproduces_the_landed_table_nodes(tables) -> None:
         ok = res.valid
         n_valid += int(ok.sum())
         # sigma at the bounce line (xi = 0) goes as a square root of the distance from
-        # it: the float32 storage of the bounce line (log Q_b to about 3e-8) moves it by
-        # up to a few 1e-6 there
+        # it: the lookup's float32 copy of log Q_b (to about 3e-8; the file holds it in
+        # float64) moves it by up to a few 1e-6 there
         for name, atol in (("N", 1e-6), ("sigma", 5e-6), ("T1", 1e-6)):
             np.testing.assert_allclose(
                 getattr(res, name)[ok], ds[f"{name}_landed"].values[sel][ok], rtol=2e-6, atol=atol

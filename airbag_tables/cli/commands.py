@@ -393,9 +393,10 @@ def run_info(args: argparse.Namespace) -> ExitCode:
         print(
             f"  {name:<10} {a['from']:>8g} to {a['to']:<8g} {a['points']:3d} points, {a['scale']}"
         )
+    refined = " (the S axis refined)" if tables.grid.s_line_nodes is not None else ""
     print(
-        f"  lookup side: {lookup_nodes['xi']} xi, {lookup_nodes['S_line']} S "
-        f"(the S axis refined at small S), {lookup_nodes['eta']} eta nodes"
+        f"  lookup side: {lookup_nodes['xi']} xi, {lookup_nodes['S_line']} S{refined}, "
+        f"{lookup_nodes['eta']} eta nodes"
     )
     state = (
         "matches the installed code"

@@ -2,7 +2,7 @@
 the cells of the lookup checked, all assembled into one ``xarray.Dataset``.
 
 :func:`solve_block` and :func:`solve_lines` are the units of parallel work (blocks of
-grid cells in C order, blocks of (R, S, k, eta) lines); :func:`assemble` puts solved
+grid cells in C order, blocks of (R, S_line, k, eta) lines); :func:`assemble` puts solved
 blocks together and grades the lookup's cells (:func:`check_cells`). The resumable,
 parallel driver that writes the file is :func:`.build.build`; :func:`table_dataset`
 computes a small table in one process (the fingerprint's probe, tests).
@@ -52,7 +52,7 @@ from .schema import (
 BLOCK_CELLS: int = 4096
 
 
-#: Lines (R, S, k, burst_psi) per task of the bounce-line and lookup-table phase.
+#: Lines (R, S_line, k, eta) per task of the bounce-line and lookup-table phase.
 BLOCK_LINES: int = 128
 
 
@@ -108,7 +108,7 @@ def burst_thresholds(grid: Grid) -> np.ndarray:
 def solve_lines(
     grid: Grid, block: int, thresholds: np.ndarray
 ) -> tuple[int, dict[str, np.ndarray]]:
-    """Bounce line and landed-side lookup cells of one block of (R, S, k, eta) lines.
+    """Bounce line and landed-side lookup cells of one block of (R, S_line, k, eta) lines.
 
     Parameters
     ----------

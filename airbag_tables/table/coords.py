@@ -154,7 +154,7 @@ def every_orifice_lands(q_bounce: np.ndarray, q_min: float) -> np.ndarray:
     Parameters
     ----------
     q_bounce : ndarray
-        ``Q_bounce`` of each (R, S, k, eta) line [-] (NaN: no landing).
+        ``Q_bounce`` of each (R, S_line, k, eta) line [-] (NaN: no landing).
     q_min : float
         The table's smallest Q [-].
 
@@ -174,7 +174,7 @@ def lines_log_bounce(q_bounce: np.ndarray, q_min: float) -> np.ndarray:
     Parameters
     ----------
     q_bounce : ndarray
-        ``Q_bounce`` of each (R, S, k, eta) line [-].
+        ``Q_bounce`` of each (R, S_line, k, eta) line [-].
     q_min : float
         The table's smallest Q [-].
 
@@ -230,7 +230,7 @@ def line_bursts(eta_b_max: np.ndarray, threshold_psi: np.ndarray, b_max: float) 
     eta_b_max : ndarray
         ``eta * b_max`` of each line (the grid's line points) [psi].
     threshold_psi : ndarray
-        Burst threshold ``b*`` at each line's (R, S, k) [psi].
+        Burst threshold ``b*`` at each line's (R, S_line, k) [psi].
     b_max : float
         The grid's largest burst pressure [psi].
 

@@ -33,7 +33,9 @@ import numpy as np
 #: last-bit differences of libm or SIMD functions between machines.
 SIGNIFICANT_DIGITS: int = 10
 
-#: The probe grid: small, but crossing every regime of the model on each axis.
+#: The probe grid: small, but crossing every regime of the model on each axis. Its
+#: lookup side takes the default grid's ``S_line`` rule (no refinement on these S
+#: nodes); the spec is hashed, so an edit here changes every table's fingerprint.
 PROBE_SPEC: dict[str, dict[str, Any]] = {
     "Q": {"values": [0.05, 0.4, 0.7, 1.2, 2.0, 3.0], "scale": "log"},
     "R": {"start": 0.08, "stop": 0.35, "num": 4, "scale": "log"},

@@ -219,7 +219,11 @@ def _line_s_from_spec(spec: Any, s_axis: Axis) -> tuple[float, ...] | None:
     if "refine_below" in spec:
         top = spec["refine_below"]
         if isinstance(top, bool) or not isinstance(top, int | float) or not math.isfinite(top):
-            msg = f"{where}: `refine_below` must be a number (an S value), got {top!r}"
+            msg = (
+                f"{where}: `refine_below` must be a finite number, an S value (the S "
+                f"axis's intervals ending at or below it are halved; none below its second "
+                f"node, {float(s[min(1, s.size - 1)])!r}), got {top!r}"
+            )
             raise ValueError(msg)
         ends = np.flatnonzero(s[1:] <= top)
         if ends.size == 0:
@@ -233,6 +237,8 @@ def _line_s_from_spec(spec: Any, s_axis: Axis) -> tuple[float, ...] | None:
         except (TypeError, ValueError):
             msg = f"{where}: `values` must be a list of numbers, got {spec['values']!r}"
             raise ValueError(msg) from None
+        if values.ndim == 1 and values.size == s.size and np.array_equal(values, s):
+            return None  # the S axis itself (a one-node axis included)
         if (
             values.ndim != 1
             or values.size < 2
@@ -263,6 +269,11 @@ class Grid:
         Nodes in ``[0, 1]`` of the lookup table's orifice coordinate
         ``xi = log(Q / Q_b) / log(Q_max / Q_b)``, ``Q_b`` the bounce line on each
         (R, S, k, burst) line: ``xi = 0`` is the bounce line, 1 the table's largest Q.
+    eta_nodes : tuple of float or None
+        Nodes in ``[0, 1]`` of the lookup table's burst coordinate (:attr:`eta`); None:
+        the burst axis over its largest value.
+    s_line_nodes : tuple of float or None
+        The lookup table's loading nodes (:attr:`line_s`); None: the S axis.
     """
 
     axes: tuple[Axis, ...]
@@ -302,8 +313,8 @@ class Grid:
         xi = _unit_nodes_from_spec(merged.get("xi", DEFAULT_SPEC["xi"]))
         eta = _unit_nodes_from_spec(merged["eta"], "eta") if "eta" in merged else None
         s_line = merged.get("S_line")
-        if s_line is not None and "values" in s_line and "S_line" not in spec:
-            # explicit nodes of the base grid do not fit a file's own S axis
+        if "S" in spec and "S_line" not in spec and isinstance(s_line, dict) and "values" in s_line:
+            # the base's explicit nodes do not fit a file's own S axis: its refinement
             s_line = DEFAULT_SPEC["S_line"]
         s_nodes = None if s_line is None else _line_s_from_spec(s_line, axes[AXES.index("S")])
         return cls(axes, xi, eta, s_nodes)
@@ -389,7 +400,7 @@ class Grid:
 
     @property
     def n_lines(self) -> int:
-        """Number of (R, S, k, eta) lines along Q."""
+        """Number of (R, S_line, k, eta) lines along Q."""
         return int(np.prod(self.line_shape))
 
     def line_points(self, start: int, stop: int) -> dict[str, np.ndarray]:

@@ -459,8 +459,8 @@ def _per_line(values, nodes, lines, lq, log_q_span, V, scratch, k_map):
     Beyond a line's bounce line (its xi < 0: no landing there) N, T1 and E_res are
     taken at the bounce line, and sigma^2, the impact kinetic energy, which falls to 0
     there about linearly in xi, is continued by odd reflection about it:
-    ``2 u(0) - u(-xi)`` (held at the bounce line where ``u(-xi)`` touches an unusable
-    cell). Measured with the table's 33 S nodes, table only: sigma p99
+    ``2 u(0) - u(-xi)`` (``u(1)`` for xi < -1; held at the bounce line where the mirror
+    touches an unusable cell). With the table's 33 S nodes, table only: sigma p99
     0.0091 -> 0.0058 on 4,000 random one-stroke landings with 3-25 g, 0.030 -> 0.016
     on 4,000 random useful bags (README, "Lookup accuracy and speed").
 

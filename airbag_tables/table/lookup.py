@@ -8,7 +8,8 @@ every axis (S included).
 The bounce line is a true discontinuity: a load that nearly stops above the ground and
 re-accelerates lands at sigma of about 0.15-0.2 on one side of it and comes to rest and
 rebounds on the other, and the useful bags lie right against it. So the lookup does not
-interpolate across it. The build finds, on every (R, S, k, burst) line of the grid, the
+interpolate across it. The build finds, on every (R, S, k, burst) line of the lookup
+side (S on its own nodes, :attr:`.grid.Grid.line_s`), the
 orifice parameter ``Q_bounce`` of the line (the smallest Q that lands in one stroke;
 smaller orifices rebound, checked on every line of the default grid), and tabulates the
 landed side on its own grid ``xi = log(Q/Q_bounce) / log(Q_max/Q_bounce)`` in [0, 1]
@@ -183,10 +184,10 @@ class Tables:
             values[~ok] = np.nan
             return values, np.ascontiguousarray(ok), nodes
 
-        # stage 0: log of the burst threshold b* over (R, S, k), dummy first and last axes
+        # stage 0: log of the burst threshold b* over (R, S_line, k), dummy first and last axes
         lbt = np.log(np.asarray(arrays["burst_threshold_psi"], dtype=np.float64))
         self._bt = stage(lbt[None, ..., None, None], dummy, R_nodes, S_nodes, k_nodes, dummy)
-        # stage 1: log Q of the bounce line over (R, S, k, eta), a dummy first axis
+        # stage 1: log Q of the bounce line over (R, S_line, k, eta), a dummy first axis
         lqb = np.log(np.asarray(arrays["Q_bounce"], dtype=np.float64))
         self._qb = stage(lqb[None, ..., None], dummy, R_nodes, S_nodes, k_nodes, eta_nodes)
         # each line's own bounce line and the xi nodes' stencils, for the per-line
@@ -195,7 +196,7 @@ class Tables:
         lines_lqb = lines_log_bounce(arrays["Q_bounce"], q_min)
         mixed = mixed_blocks(lines_lqb, math.log(q_min))
         self._lines = (lines_lqb, mixed, *xi_stencils(xi_nodes))
-        # stage 2: the landed side over (xi, R, S, k, eta); only one-stroke landings
+        # stage 2: the landed side over (xi, R, S_line, k, eta); only one-stroke landings
         # count. Packed one xi node at a time, so that the float64 intermediates stay
         # small (the same numbers as packing it whole)
         status = np.asarray(arrays["status_landed"])
@@ -282,7 +283,7 @@ class Tables:
 
     @property
     def cell_shape(self) -> tuple[int, ...]:
-        """Cells of the landed-side table along (xi, R, S, k, eta); an axis of one node is
+        """Cells of the landed-side table along (xi, R, S_line, k, eta); an axis of one node is
         one cell."""
         return tuple(max(len(nodes) - 1, 1) for nodes in self._land[2])
 

@@ -48,7 +48,7 @@ REQUIRED_ATTRS: tuple[str, ...] = ("schema_version", "grid_spec", "solver")
 FLOAT_VARS: tuple[str, ...] = ("N", "sigma", "T1", "P1", "residual_energy")
 
 
-#: The lookup table on the landed side of the bounce line, over (xi, R, S, k, burst_psi).
+#: The lookup table on the landed side of the bounce line, over (xi, R, S_line, k, eta).
 LANDED_VARS: tuple[str, ...] = (
     "N_landed",
     "sigma_landed",
