@@ -23,7 +23,7 @@ in ``benchmarks/lookup_accuracy.py --region landed``; the table is looked up wit
 
 The lookup measured is the shipped one: it reads a stencil that mixes both kinds of
 line line by line, each line at the point's own orifice
-(``airbag_tables/table/interpolation.py``, ``_per_line``), and k in its stretched
+(``airbag_tables/table/per_line.py``, ``_per_line``), and k in its stretched
 coordinate (``airbag_tables/table/coords.py``, ``K_LOAD``).
 
 Run (from the repository root):

@@ -8,7 +8,7 @@ N in the chart range (3-25 g) is compared with ``solve_many`` at the same point.
 * The target (issue "The chart database accurate on its own"): the lookup tolerance on
   the 99th percentile and twice it on the largest error (90 x 90 points per plane). Met
   on every plane since the lookup reads stencils that mix kinds of line line by line
-  (:func:`airbag_tables.table.interpolation._per_line`); before, it was missed at
+  (:func:`airbag_tables.table.per_line._per_line`); before, it was missed at
   S = 7.26 (N p99 0.92 %), 2.2 (0.60 %), 7.26 with k = 0.25 (0.77 %) and 4.1 with a
   5 psi patch (0.52 %).
 * A guard with a wider margin: the 99th percentile within twice the tolerance.

@@ -24,7 +24,7 @@ Interpolation is 4-point (cubic Lagrange) along each axis in the axis's own coor
 stencil that touches an unusable cell shifts along that axis or falls back to 2 points
 (``Source.LINEAR``). Where the stencil mixes lines with a bounce line and lines on which
 every orifice lands, the landed side is read line by line, each line at the point's own
-orifice (:func:`.interpolation._per_line`).
+orifice (:func:`.per_line._per_line`).
 
 :meth:`Tables.invert` and the other inversions find the orifice and height parameters
 that meet design targets: first on the table, then polished by direct solves.
@@ -60,10 +60,9 @@ from .interpolation import (
     _pipeline_parallel,
     _pipeline_range,
     is_rough,
-    mixed_blocks,
-    xi_stencils,
 )
 from .location import default_table
+from .per_line import mixed_blocks, xi_stencils
 from .schema import (
     GRADE_UNCHECKED,
     LOOKUP_LAYOUT,
@@ -429,7 +428,7 @@ class Tables:
         (:func:`.interpolation._pipeline_range`; ``log_qb`` receives each point's
         bounce line). ``per_line=False`` reads every point in the common xi of its
         interpolated bounce line, also where the stencil mixes kinds of line
-        (:func:`.interpolation._per_line`).
+        (:func:`.per_line._per_line`).
         """
         n = U.shape[0]
         out = np.empty((n, len(LOOKUP_VARS)))
