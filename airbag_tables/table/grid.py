@@ -252,8 +252,6 @@ def _line_s_from_spec(spec: Any, s_axis: Axis) -> tuple[float, ...] | None:
                 f"{float(s[0])!r} to its last {float(s[-1])!r}, got {values.tolist()}"
             )
             raise ValueError(msg)
-    if values.size == s.size and np.array_equal(values, s):
-        return None
     return tuple(float(v) for v in values)
 
 

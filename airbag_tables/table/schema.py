@@ -69,11 +69,11 @@ def encoding(grid: Any) -> dict[str, dict[str, Any]]:
     chunks = (q, r, s, 1, 1)
     gz = {"compression": "gzip", "compression_opts": 4, "shuffle": True}
     enc = {name: {**gz, "chunksizes": chunks} for name in FLOAT_VARS + INT_VARS}
-    s = len(grid.line_s)
-    enc["Q_bounce"] = {**gz, "chunksizes": (r, s, 1, 1)}
+    s_line = len(grid.line_s)  # the lookup side's loading nodes
+    enc["Q_bounce"] = {**gz, "chunksizes": (r, s_line, 1, 1)}
     enc["burst_threshold_psi"] = {**gz}
     for name in (*LANDED_VARS, "status_landed"):
-        enc[name] = {**gz, "chunksizes": (len(grid.xi), r, s, 1, 1)}
+        enc[name] = {**gz, "chunksizes": (len(grid.xi), r, s_line, 1, 1)}
     enc["lookup_grade"] = {**gz}
     return enc
 
