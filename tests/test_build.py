@@ -499,3 +499,35 @@ def test_fewer_than_four_xi_nodes_open_and_look_up_in_the_common_xi(tmp_path, xi
         assert np.mean(np.any(a != b, axis=1)[np.isfinite(b[:, 0])]) > 0.5
     else:
         np.testing.assert_array_equal(a, b)
+
+
+@pytest.mark.slow
+def test_the_warm_up_compiles_every_kernel_a_build_calls(tmp_path: Path) -> None:
+    # numba writes a cache file for every kernel and signature it compiles. After the
+    # warm-up has filled an empty cache, a whole build in a new process (every stage in
+    # that process: the sequential backend), its fingerprint and lookups of its table,
+    # many points and one, must compile nothing: no new file appears.
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
+    root = Path(__file__).resolve().parent.parent
+
+    def run(code: str) -> None:
+        subprocess.run([sys.executable, "-c", code], env=env, cwd=root, check=True)
+
+    run("from airbag_tables.table import warmup; warmup.compile_solver(); warmup.compile_lookup()")
+    cached = {p.name for p in (tmp_path / "cache").rglob("*.nbc")}
+    assert len(cached) > 50
+    run(
+        "import json, numpy as np\n"
+        "from airbag_tables.table.build import build\n"
+        "from airbag_tables.table.grid import Grid\n"
+        "from airbag_tables.table.lookup import open_tables\n"
+        f"b = build(Grid.from_spec(json.loads({json.dumps(SMALL)!r})), "
+        f"{str(tmp_path / 't.h5')!r}, jobs=1, backend='sequential', progress=False)\n"
+        "t = open_tables(b.path)\n"
+        "rng = np.random.default_rng(0)\n"
+        "t.lookup(*(rng.uniform(lo, hi, 10_000) for lo, hi in "
+        "[(0.3, 3), (0.05, 0.5), (2, 30), (0, 0.5), (0, 5)]))\n"
+        "t.lookup(1.0, 0.2, 10.0, 0.2, 2.0)\n"
+    )
+    new = {p.name for p in (tmp_path / "cache").rglob("*.nbc")} - cached
+    assert not new, sorted(new)

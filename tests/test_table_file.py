@@ -112,6 +112,35 @@ def test_only_the_lookup_variables_are_read(copy) -> None:
     assert tables.dataset is tables.dataset
 
 
+def test_the_landed_side_read_chunk_by_chunk_is_the_stored_one(copy) -> None:
+    # open_tables packs the landed side one HDF5 chunk (k, eta) at a time from the open
+    # file; xarray reads each variable whole through another library
+    import xarray as xr
+
+    from airbag_tables.table.lookup import Tables
+
+    with xr.open_dataset(copy, engine="h5netcdf", phony_dims="sort") as ds:
+        whole = Tables.from_dataset(ds.load(), copy)
+    chunked = open_tables(copy)
+    for a, b in zip(chunked._land[:2], whole._land[:2], strict=True):
+        assert a.shape == b.shape
+        assert np.array_equal(a, b, equal_nan=True)
+    assert np.count_nonzero(chunked._land[1]) > 0.5 * chunked._land[1].size
+
+
+def test_a_damaged_landed_chunk_is_named(copy, capsys) -> None:
+    # the landed side is read chunk by chunk after the checks: a bad chunk there is the
+    # same one-line TableError as a bad variable read whole
+    with h5py.File(copy, "r") as f:
+        info = f["T1_landed"].id.get_chunk_info(17)
+    with copy.open("r+b") as fh:
+        fh.seek(info.byte_offset + 8)
+        fh.write(b"\xff" * 64)
+    with pytest.raises(TableError, match=r"t\.h5' is damaged .*rebuild it with"):
+        open_tables(copy)
+    assert "is damaged" in _cli_error(capsys, copy)
+
+
 @pytest.mark.slow
 def test_a_wheel_installs_the_table_and_builds_outside_site_packages(tmp_path) -> None:
     # pip wheel, an install outside the source tree, a lookup from another folder; a

@@ -46,6 +46,7 @@ from .fingerprint import fingerprint
 from .grid import DEFAULT_GRID, Grid
 from .location import default_output
 from .schema import GRADE_UNCHECKED, read_attrs, write_table
+from .warmup import warm_kernels
 
 #: joblib backends a build runs on.
 BACKENDS: tuple[str, ...] = ("loky", "dask", "threading", "sequential")
@@ -284,28 +285,32 @@ def build(
     _check_output(out)
     t0 = time.perf_counter()
     compare = out.exists() and not force
+    checkpoints = None
     if compare or any(out.parent.glob(f".build-{glob.escape(out.name)}-*")):
         checkpoints = _Checkpoints(out, grid, block_cells, fingerprint(), force)
-    else:  # nothing to compare it with: computed while the workers solve
-        checkpoints = _Checkpoints.in_background(out, grid, block_cells, force, fingerprint)
     if compare:
         current = _existing_table(out, grid, checkpoints.fingerprint(), resume)
         if current is not None:
             return current
     n_blocks = -(-grid.size // block_cells)
     n_line_blocks = -(-grid.n_lines // BLOCK_LINES)
-    folder = checkpoints.folder()
-    thresholds = burst_thresholds(grid)
-    done: dict[str, dict[int, dict[str, np.ndarray]]] = {"cells": {}, "lines": {}}
-    if folder is not None:
-        done = {
-            "cells": _load_blocks(folder, "cells", n_blocks),
-            "lines": _load_blocks(folder, "lines", n_line_blocks),
-        }
-    todo = [("cells", b) for b in range(n_blocks) if b not in done["cells"]]
-    todo += [("lines", b) for b in range(n_line_blocks) if b not in done["lines"]]
-    resumed = len(done["cells"]) + len(done["lines"])
     with _joblib_config(backend, scheduler, jobs) as config:
+        # the kernels compiled once, side by side in the pool (on a fresh install), then
+        # only loaded by every process, this one included (warmup)
+        warm_kernels(config, progress=progress)
+        if checkpoints is None:  # nothing to compare with: computed while the workers solve
+            checkpoints = _Checkpoints.in_background(out, grid, block_cells, force, fingerprint)
+        folder = checkpoints.folder()
+        thresholds = burst_thresholds(grid)
+        done: dict[str, dict[int, dict[str, np.ndarray]]] = {"cells": {}, "lines": {}}
+        if folder is not None:
+            done = {
+                "cells": _load_blocks(folder, "cells", n_blocks),
+                "lines": _load_blocks(folder, "lines", n_line_blocks),
+            }
+        todo = [("cells", b) for b in range(n_blocks) if b not in done["cells"]]
+        todo += [("lines", b) for b in range(n_line_blocks) if b not in done["lines"]]
+        resumed = len(done["cells"]) + len(done["lines"])
         solved_now, grade = _solve_blocks(
             grid, todo, done, checkpoints, thresholds, block_cells, config, progress=progress
         )

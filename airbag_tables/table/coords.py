@@ -98,10 +98,11 @@ def from_smooth(u: np.ndarray) -> np.ndarray:
     return out.reshape(u.shape)
 
 
-def landed_values(arrays: Mapping[str, Any], i: int) -> np.ndarray:
-    """Node ``i`` along xi of the landed-side table, packed: N, sigma, T1, E_res."""
+def landed_values(arrays: Mapping[str, Any], key: Any) -> np.ndarray:
+    """The landed-side table at ``key`` (an index into its (xi, R, S_line, k, eta)
+    arrays), packed: N, sigma, T1, E_res along a last axis."""
     return np.stack(
-        [np.asarray(arrays[f"{v}_landed"][i], dtype=np.float64) for v in LOOKUP_VARS], axis=-1
+        [np.asarray(arrays[f"{v}_landed"][key], dtype=np.float64) for v in LOOKUP_VARS], axis=-1
     )
 
 

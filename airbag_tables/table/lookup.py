@@ -67,7 +67,7 @@ from .schema import (
     GRADE_UNCHECKED,
     LOOKUP_LAYOUT,
     TableError,
-    read_lookup_arrays,
+    open_lookup_arrays,
 )
 
 if TYPE_CHECKING:  # the inversions import scipy.optimize: loaded on first use
@@ -196,15 +196,19 @@ class Tables:
         mixed = mixed_blocks(lines_lqb, math.log(q_min))
         self._lines = (lines_lqb, mixed, *xi_stencils(xi_nodes))
         # stage 2: the landed side over (xi, R, S_line, k, eta); only one-stroke landings
-        # count. Packed one xi node at a time, so that the float64 intermediates stay
-        # small (the same numbers as packing it whole)
-        status = np.asarray(arrays["status_landed"])
-        packed = np.empty((*status.shape, len(LOOKUP_VARS)), dtype=np.float32)
-        ok = np.empty(status.shape, dtype=bool)
-        for i in range(status.shape[0]):
-            landed = landed_values(arrays, i)
-            landed[status[i] != Status.LANDED] = np.nan
-            packed[i], ok[i], _ = stage(to_smooth(landed))
+        # count. Packed one (k, eta) at a time, the file's chunk (every xi, R, S_line):
+        # the stored arrays, read from the open file chunk by chunk, and the float64
+        # intermediates are never all in memory beside the packed table (the same
+        # numbers as packing it whole)
+        status = arrays["status_landed"]
+        shape = tuple(status.shape)
+        packed = np.empty((*shape, len(LOOKUP_VARS)), dtype=np.float32)
+        ok = np.empty(shape, dtype=bool)
+        for k_i, eta_i in np.ndindex(*shape[3:]):
+            key = (slice(None), slice(None), slice(None), k_i, eta_i)
+            landed = landed_values(arrays, key)
+            landed[np.asarray(status[key]) != Status.LANDED] = np.nan
+            packed[key], ok[key], _ = stage(to_smooth(landed))
         self._land = (packed, ok, (xi_nodes, R_nodes, S_nodes, k_nodes, eta_nodes))
         # the checked error of every landed-side cell (a table being built has none yet)
         if "lookup_grade" in arrays:
@@ -615,5 +619,5 @@ def open_tables(path: str | Path | None = None) -> Tables:
             raise TableError(msg)
     else:
         p = Path(path)
-    arrays, attrs = read_lookup_arrays(p)
-    return Tables(arrays, attrs, p)
+    with open_lookup_arrays(p) as (arrays, attrs):  # the landed side read chunk by chunk
+        return Tables(arrays, attrs, p)

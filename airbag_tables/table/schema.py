@@ -2,7 +2,7 @@
 
 One place for the layout of a table file: the schema version, the variables a lookup
 and the inversions read with their dimensions, the global attributes they need, and the
-reader that checks all of it (:func:`read_lookup_arrays`). The names, units and long
+reader that checks all of it (:func:`open_lookup_arrays`). The names, units and long
 names of the quantities are the glossary's (:mod:`airbag_tables.core.glossary`).
 """
 
@@ -155,8 +155,38 @@ def read_attrs(path: str | Path) -> dict[str, Any] | None:
         return None
 
 
-def read_lookup_arrays(path: str | Path) -> tuple[dict[str, Any], dict[str, Any]]:
-    """Read and check what a lookup needs from a table file, and nothing else.
+#: The lookup-side variables left in the open file by :func:`open_lookup_arrays`, to be
+#: read one HDF5 chunk (one (k, eta) line set, every xi, R and S_line) at a time: the
+#: landed side, the bulk of what a lookup reads.
+CHUNKED_VARS: tuple[str, ...] = (*LANDED_VARS, "status_landed")
+
+
+class _ChunkedVariable:
+    """A variable of an open table file, read where it is sliced; a read failure is a
+    :class:`TableError` naming the file."""
+
+    def __init__(self, file: Any, name: str, path: Path, rebuild: str) -> None:
+        self._file, self._name, self._path, self._rebuild = file, name, path, rebuild
+        self.shape: tuple[int, ...] = file[name].shape
+        self.dtype = file[name].dtype
+
+    def __getitem__(self, key: Any) -> np.ndarray:
+        try:
+            # the dataset opened anew for each read: through one dataset kept open, the
+            # process kept about 0.7 MB more per chunk read (40 MB over the default
+            # table's landed side, measured), none this way
+            return self._file[self._name][key]
+        except (OSError, ValueError) as exc:
+            msg = (
+                f"table file {str(self._path)!r} is damaged ({type(exc).__name__}: {exc}); "
+                f"{self._rebuild}"
+            )
+            raise TableError(msg) from None
+
+
+@contextlib.contextmanager
+def open_lookup_arrays(path: str | Path) -> Any:
+    """Open and check what a lookup needs from a table file, and nothing else.
 
     Every variable of :data:`LOOKUP_LAYOUT` must be there with its dimensions and the
     sizes the table's own grid gives, and every attribute of :data:`REQUIRED_ATTRS`,
@@ -167,10 +197,12 @@ def read_lookup_arrays(path: str | Path) -> tuple[dict[str, Any], dict[str, Any]
     path : str or Path
         A table file written by ``python -m build_tables``.
 
-    Returns
-    -------
-    arrays : dict of str to ndarray
-        The variables of :data:`LOOKUP_LAYOUT`, as stored.
+    Yields
+    ------
+    arrays : dict
+        The variables of :data:`LOOKUP_LAYOUT`, as stored: arrays, except those of
+        :data:`CHUNKED_VARS`, which are read from the open file where they are sliced
+        (a read failure there raises :class:`TableError` too).
     attrs : dict
         The global attributes.
 
@@ -228,8 +260,9 @@ def read_lookup_arrays(path: str | Path) -> tuple[dict[str, Any], dict[str, Any]
             msg = f"{str(p)!r} is incomplete: {'; '.join(problems)}; {rebuild}"
             raise TableError(msg)
         try:
-            arrays = {name: f[name][()] for name in LOOKUP_LAYOUT}
+            arrays = {name: f[name][()] for name in LOOKUP_LAYOUT if name not in CHUNKED_VARS}
         except (OSError, ValueError) as exc:
             msg = f"table file {str(p)!r} is damaged ({type(exc).__name__}: {exc}); {rebuild}"
             raise TableError(msg) from None
-    return arrays, attrs
+        arrays.update({name: _ChunkedVariable(f, name, p, rebuild) for name in CHUNKED_VARS})
+        yield arrays, attrs
