@@ -514,7 +514,8 @@ def test_the_warm_up_compiles_every_kernel_a_build_calls(tmp_path: Path) -> None
         subprocess.run([sys.executable, "-c", code], env=env, cwd=root, check=True)
 
     run("from airbag_tables.table import warmup; warmup.compile_solver(); warmup.compile_lookup()")
-    cached = {p.name for p in (tmp_path / "cache").rglob("*.nbc")}
+    cache = tmp_path / "cache"
+    cached = {p.relative_to(cache) for p in cache.rglob("*.nbc")}
     assert len(cached) > 50
     run(
         "import json, numpy as np\n"
@@ -529,5 +530,5 @@ def test_the_warm_up_compiles_every_kernel_a_build_calls(tmp_path: Path) -> None
         "[(0.3, 3), (0.05, 0.5), (2, 30), (0, 0.5), (0, 5)]))\n"
         "t.lookup(1.0, 0.2, 10.0, 0.2, 2.0)\n"
     )
-    new = {p.name for p in (tmp_path / "cache").rglob("*.nbc")} - cached
+    new = {p.relative_to(cache) for p in cache.rglob("*.nbc")} - cached
     assert not new, sorted(new)

@@ -12,8 +12,9 @@ import h5py
 import numpy as np
 import pytest
 
-from airbag_tables import TableError, open_tables
+from airbag_tables import Status, TableError, open_tables
 from airbag_tables.cli import main
+from airbag_tables.table.coords import LOOKUP_VARS
 from airbag_tables.table.location import ENV_VAR, default_output, default_table, packaged_table
 from airbag_tables.table.schema import LOOKUP_LAYOUT, SCHEMA_VERSION
 
@@ -114,18 +115,26 @@ def test_only_the_lookup_variables_are_read(copy) -> None:
 
 def test_the_landed_side_read_chunk_by_chunk_is_the_stored_one(copy) -> None:
     # open_tables packs the landed side one HDF5 chunk (k, eta) at a time from the open
-    # file; xarray reads each variable whole through another library
+    # file; here the same packing is derived from each variable read whole by xarray:
+    # log(N + 1), sigma^2, log T1, E_res of the one-stroke landings, a cell unusable
+    # (NaN in every quantity) where any is not finite
     import xarray as xr
 
-    from airbag_tables.table.lookup import Tables
-
     with xr.open_dataset(copy, engine="h5netcdf", phony_dims="sort") as ds:
-        whole = Tables.from_dataset(ds.load(), copy)
-    chunked = open_tables(copy)
-    for a, b in zip(chunked._land[:2], whole._land[:2], strict=True):
-        assert a.shape == b.shape
-        assert np.array_equal(a, b, equal_nan=True)
-    assert np.count_nonzero(chunked._land[1]) > 0.5 * chunked._land[1].size
+        v = {name: ds[f"{name}_landed"].values.astype(np.float64) for name in LOOKUP_VARS}
+        landed = ds["status_landed"].values == Status.LANDED
+    with np.errstate(invalid="ignore", divide="ignore"):
+        expected = np.stack(
+            [np.log(v["N"] + 1.0), v["sigma"] ** 2, np.log(v["T1"]), v["residual_energy"]],
+            axis=-1,
+        )
+    expected[~landed] = np.nan
+    usable = np.isfinite(expected).all(axis=-1)
+    expected[~usable] = np.nan
+    packed, ok = open_tables(copy)._land[:2]
+    assert np.array_equal(ok, usable)
+    assert np.array_equal(packed, expected.astype(np.float32), equal_nan=True)
+    assert 0.3 * ok.size < np.count_nonzero(ok) < ok.size
 
 
 def test_a_damaged_landed_chunk_is_named(copy, capsys) -> None:

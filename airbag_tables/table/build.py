@@ -109,14 +109,14 @@ class _Checkpoints:
     """The checkpoint folder of a build, named by the grid, the block size and the
     code's fingerprint, where each finished block is saved atomically.
 
-    The fingerprint takes a fresh install's first build about 35 s, nearly all of it
-    compiling the solver and the lookup. Where nothing is there to compare it with (no
-    table at the output, or ``force``, and no checkpoint folder of this output) it is
-    computed in a background thread while the workers solve (:meth:`in_background`),
-    and the finished blocks wait in memory until it is known (README, "The chart
-    database": a fresh clone's first build 123.2 -> 113.9 s). A build killed before
-    then has saved nothing and starts again from the beginning; an error in the
-    fingerprint is raised where the build next saves a block, or at its end.
+    The fingerprint builds and looks up a small probe table: about 4 s once its
+    kernels are compiled (:mod:`.warmup`), and it was 35 s of a fresh install's first
+    build when it compiled them. Where nothing is there to compare it with (no table at
+    the output, or ``force``, and no checkpoint folder of this output) it is computed in
+    a background thread while the workers solve (:meth:`in_background`), and the
+    finished blocks wait in memory until it is known. A build killed before then has
+    saved nothing and starts again from the beginning; an error in the fingerprint is
+    raised where the build next saves a block, or at its end.
     """
 
     def __init__(self, out: Path, grid: Grid, block_cells: int, value: Any, force: bool) -> None:
@@ -295,9 +295,11 @@ def build(
     n_blocks = -(-grid.size // block_cells)
     n_line_blocks = -(-grid.n_lines // BLOCK_LINES)
     with _joblib_config(backend, scheduler, jobs) as config:
-        # the kernels compiled once, side by side in the pool (on a fresh install), then
-        # only loaded by every process, this one included (warmup)
-        warm_kernels(config, progress=progress)
+        if backend in ("loky", "dask") and scheduler is None and jobs > 1:
+            # local worker processes, sharing numba's cache with this one: the kernels
+            # compiled once, side by side among them (on a fresh install), then only
+            # loaded by every process, this one included (.warmup)
+            warm_kernels(config, progress=progress)
         if checkpoints is None:  # nothing to compare with: computed while the workers solve
             checkpoints = _Checkpoints.in_background(out, grid, block_cells, force, fingerprint)
         folder = checkpoints.folder()

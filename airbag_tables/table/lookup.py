@@ -204,8 +204,8 @@ class Tables:
         shape = tuple(status.shape)
         packed = np.empty((*shape, len(LOOKUP_VARS)), dtype=np.float32)
         ok = np.empty(shape, dtype=bool)
-        for k_i, eta_i in np.ndindex(*shape[3:]):
-            key = (slice(None), slice(None), slice(None), k_i, eta_i)
+        for k_i, eta_i in np.ndindex(*shape[-2:]):
+            key = (*(slice(None),) * (len(shape) - 2), k_i, eta_i)
             landed = landed_values(arrays, key)
             landed[np.asarray(status[key]) != Status.LANDED] = np.nan
             packed[key], ok[key], _ = stage(to_smooth(landed))

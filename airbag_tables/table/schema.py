@@ -12,6 +12,7 @@ import contextlib
 import json
 import os
 import tempfile
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -57,6 +58,12 @@ LANDED_VARS: tuple[str, ...] = (
 )
 
 
+#: The landed side, the bulk of what a lookup reads: one HDF5 chunk per (k, eta) (every
+#: xi, R and S_line), left in the open file by :func:`open_lookup_arrays` to be read one
+#: chunk at a time.
+CHUNKED_VARS: tuple[str, ...] = (*LANDED_VARS, "status_landed")
+
+
 INT_VARS: tuple[str, ...] = ("status", "bounces", "lifted")
 
 
@@ -72,7 +79,7 @@ def encoding(grid: Any) -> dict[str, dict[str, Any]]:
     s_line = len(grid.line_s)  # the lookup side's loading nodes
     enc["Q_bounce"] = {**gz, "chunksizes": (r, s_line, 1, 1)}
     enc["burst_threshold_psi"] = {**gz}
-    for name in (*LANDED_VARS, "status_landed"):
+    for name in CHUNKED_VARS:
         enc[name] = {**gz, "chunksizes": (len(grid.xi), r, s_line, 1, 1)}
     enc["lookup_grade"] = {**gz}
     return enc
@@ -155,12 +162,6 @@ def read_attrs(path: str | Path) -> dict[str, Any] | None:
         return None
 
 
-#: The lookup-side variables left in the open file by :func:`open_lookup_arrays`, to be
-#: read one HDF5 chunk (one (k, eta) line set, every xi, R and S_line) at a time: the
-#: landed side, the bulk of what a lookup reads.
-CHUNKED_VARS: tuple[str, ...] = (*LANDED_VARS, "status_landed")
-
-
 class _ChunkedVariable:
     """A variable of an open table file, read where it is sliced; a read failure is a
     :class:`TableError` naming the file."""
@@ -168,9 +169,11 @@ class _ChunkedVariable:
     def __init__(self, file: Any, name: str, path: Path, rebuild: str) -> None:
         self._file, self._name, self._path, self._rebuild = file, name, path, rebuild
         self.shape: tuple[int, ...] = file[name].shape
-        self.dtype = file[name].dtype
 
     def __getitem__(self, key: Any) -> np.ndarray:
+        if not self._file.id.valid:
+            msg = f"{self._name} of {str(self._path)!r} read after its file was closed"
+            raise RuntimeError(msg)
         try:
             # the dataset opened anew for each read: through one dataset kept open, the
             # process kept about 0.7 MB more per chunk read (40 MB over the default
@@ -185,7 +188,7 @@ class _ChunkedVariable:
 
 
 @contextlib.contextmanager
-def open_lookup_arrays(path: str | Path) -> Any:
+def open_lookup_arrays(path: str | Path) -> Iterator[tuple[dict[str, Any], dict[str, Any]]]:
     """Open and check what a lookup needs from a table file, and nothing else.
 
     Every variable of :data:`LOOKUP_LAYOUT` must be there with its dimensions and the

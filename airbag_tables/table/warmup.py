@@ -78,8 +78,9 @@ def synthetic_blocks(grid: Grid) -> tuple[dict, dict, np.ndarray]:
     Returns
     -------
     tuple
-        One block of cells and one of lines, as :func:`.compute.solve_block` and
-        :func:`.compute.solve_lines` give them, and the burst thresholds [psi].
+        The cells and the lines, each one block by block number (as the build holds
+        the arrays :func:`.compute.solve_block` and :func:`.compute.solve_lines`
+        return), and the burst thresholds [psi].
     """
     n, n_lines, n_xi = grid.size, grid.n_lines, len(grid.xi)
     ramp = np.linspace(0.0, 1.0, n)
@@ -130,7 +131,7 @@ def compile_lookup() -> float:
     return time.perf_counter() - t0
 
 
-def warm_kernels(config: dict[str, Any], *, progress: bool = True) -> list[float]:
+def warm_kernels(config: dict[str, Any], *, progress: bool = True) -> None:
     """Compile the solver and the lookup side by side in the build's pool.
 
     Parameters
@@ -139,23 +140,15 @@ def warm_kernels(config: dict[str, Any], *, progress: bool = True) -> list[float
         joblib's configuration (``parallel_config`` keywords) of the build.
     progress : bool, optional
         Show a progress bar.
-
-    Returns
-    -------
-    list of float
-        The two tasks' times [s].
     """
     from joblib import Parallel, delayed, parallel_config
     from tqdm.auto import tqdm
 
     tasks = (compile_solver, compile_lookup)
-    times = []
     with (
         tqdm(total=len(tasks), desc="compiling", unit="part", disable=not progress) as bar,
         parallel_config(**config),
     ):
         runner = Parallel(return_as="generator_unordered", batch_size=1)
-        for seconds in runner(delayed(f)() for f in tasks):
-            times.append(seconds)
+        for _ in runner(delayed(f)() for f in tasks):
             bar.update()
-    return times
