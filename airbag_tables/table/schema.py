@@ -162,6 +162,12 @@ def read_attrs(path: str | Path) -> dict[str, Any] | None:
         return None
 
 
+def _damaged(path: Path, exc: Exception, rebuild: str) -> TableError:
+    """The error for a variable of ``path`` that fails to read."""
+    msg = f"table file {str(path)!r} is damaged ({type(exc).__name__}: {exc}); {rebuild}"
+    return TableError(msg)
+
+
 class _ChunkedVariable:
     """A variable of an open table file, read where it is sliced; a read failure is a
     :class:`TableError` naming the file."""
@@ -180,11 +186,7 @@ class _ChunkedVariable:
             # table's landed side, measured), none this way
             return self._file[self._name][key]
         except (OSError, ValueError) as exc:
-            msg = (
-                f"table file {str(self._path)!r} is damaged ({type(exc).__name__}: {exc}); "
-                f"{self._rebuild}"
-            )
-            raise TableError(msg) from None
+            raise _damaged(self._path, exc, self._rebuild) from None
 
 
 @contextlib.contextmanager
@@ -265,7 +267,6 @@ def open_lookup_arrays(path: str | Path) -> Iterator[tuple[dict[str, Any], dict[
         try:
             arrays = {name: f[name][()] for name in LOOKUP_LAYOUT if name not in CHUNKED_VARS}
         except (OSError, ValueError) as exc:
-            msg = f"table file {str(p)!r} is damaged ({type(exc).__name__}: {exc}); {rebuild}"
-            raise TableError(msg) from None
+            raise _damaged(p, exc, rebuild) from None
         arrays.update({name: _ChunkedVariable(f, name, p, rebuild) for name in CHUNKED_VARS})
         yield arrays, attrs

@@ -94,8 +94,8 @@ def synthetic_blocks(grid: Grid) -> tuple[dict, dict, np.ndarray]:
     lines = {"Q_bounce": q_bounce}
     lines.update({name: (1.0 + line_ramp).astype(np.float32) for name in LANDED_VARS})
     lines["status_landed"] = np.full(n_lines * n_xi, Status.LANDED, dtype=np.int8)
-    shape = (len(grid.axis("R").values), len(grid.line_s), len(grid.axis("k").values))
-    thresholds = np.full(shape, 0.5 * grid.axis("burst_psi").values[-1])
+    # one per (R, S_line, k), the lines' first three axes
+    thresholds = np.full(grid.line_shape[:3], 0.5 * grid.axis("burst_psi").values[-1])
     return {0: cells}, {0: lines}, thresholds
 
 
