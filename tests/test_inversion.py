@@ -556,11 +556,17 @@ def test_the_plane_is_the_lookup_at_its_orifices(tables) -> None:
     reads every point in the common xi of its row (its points are on that row's xi
     nodes; every answer is confirmed by a direct solve), so the reference is the
     lookup's common-xi read (``per_line=False``), also on stencils that mix kinds of
-    line; elsewhere that is the public lookup itself (tests/test_tables.py)."""
+    line; elsewhere that is the public lookup itself (tests/test_tables.py). The plane
+    reads the interpolation alone, without the check points' surplus (its margins were
+    measured on it), so the reference is the same table without it."""
+    from pathlib import Path
+
     from airbag_tables.table.coords import axis_coordinate
     from airbag_tables.table.grid import AXES
     from airbag_tables.table.inversion.plane import _plane
+    from airbag_tables.table.lookup import Tables
 
+    plain = Tables.from_dataset(tables.dataset.drop_vars("lookup_surplus"), Path("plain"))
     rng = np.random.default_rng(11)
     low_rows = 0
     for _ in range(12):
@@ -571,7 +577,7 @@ def test_the_plane_is_the_lookup_at_its_orifices(tables) -> None:
         bags = dict(zip(AXES, np.broadcast_arrays(np.exp(p.lq), R, S, k, b), strict=True))
         U = np.stack([axis_coordinate(tables.grid, a, bags[a].ravel()) for a in AXES], -1)
         U[:, 0] = p.lq.ravel()  # exactly the plane's orifices
-        ref, source = tables._interpolate(U, parallel=False, per_line=False)
+        ref, source = plain._interpolate(U, parallel=False, per_line=False)
         ref_valid = (source <= Source.SOLVED).reshape(p.lq.shape)
         qb = tables.bounce_line(p.R, S, k, b)
         low_rows += int(np.sum(qb < tables.range("Q")[0]))

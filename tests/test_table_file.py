@@ -131,10 +131,17 @@ def test_the_landed_side_read_chunk_by_chunk_is_the_stored_one(copy) -> None:
     expected[~landed] = np.nan
     usable = np.isfinite(expected).all(axis=-1)
     expected[~usable] = np.nan
-    packed, ok = open_tables(copy)._land[:2]
+    tables = open_tables(copy)
+    packed, ok = tables._land[:2]
     assert np.array_equal(ok, usable)
     assert np.array_equal(packed, expected.astype(np.float32), equal_nan=True)
     assert 0.3 * ok.size < np.count_nonzero(ok) < ok.size
+    # the check points' surplus, read one k check point at a time, is the stored one
+    with xr.open_dataset(copy, engine="h5netcdf") as ds:
+        surplus = ds["lookup_surplus"].values
+    assert surplus.dtype == np.float32
+    assert np.array_equal(tables._surplus, surplus, equal_nan=True)
+    assert 0.3 * surplus.size < np.count_nonzero(np.isfinite(surplus)) < surplus.size
 
 
 def test_a_damaged_landed_chunk_is_named(copy, capsys) -> None:

@@ -108,9 +108,10 @@ def test_interpolated_points_alone_meet_the_tolerance(default_errors) -> None:
 
 
 def test_table_only_lookup_accuracy(tables) -> None:
-    # The same measurement without the refinement. Measured (README): medians 0.02 % in
-    # N, 0.0001 in sigma, 0.0005 in T1; p99 3.3 %, 0.053, 0.033 over all S. These bounds
-    # are that measurement with a margin for the smaller sample, so a worse table or
+    # The same measurement without the refinement. Measured (README, an early release):
+    # medians 0.02 % in N, 0.0001 in sigma, 0.0005 in T1; p99 3.3 %, 0.053, 0.033 over
+    # all S (this release: 0.79 %, 0.014, 0.024). These bounds are that early
+    # measurement with a margin for the smaller sample, so a worse table or
     # interpolator fails here; and the cells it marks rough hold most of the tail.
     err = _measure(tables, 300, seed=5, refine=False)
     assert np.median(err["N"]) < 0.001
@@ -122,15 +123,28 @@ def test_table_only_lookup_accuracy(tables) -> None:
     tol = LOOKUP_TOLERANCE
     src = err["source"][err["valid"]]
     bad = (err["N"] > tol["N"]) | (err["sigma"] > tol["sigma"]) | (err["T1"] > tol["T1"])
-    assert np.mean(src[bad] == Source.ROUGH) > 0.9
+    # (the grade is of the interpolation before the surplus, which mends more of the
+    # points outside rough cells: 89 % of the tail in them, measured, 97 % before it)
+    assert np.mean(src[bad] == Source.ROUGH) > 0.85
     assert np.mean(src == Source.ROUGH) < 0.6
 
 
-def test_cell_grades_are_the_midpoint_errors(tables) -> None:
+@pytest.fixture(scope="module")
+def plain(tables):
+    """The shipped table without the check points' surplus: its interpolation alone."""
+    from pathlib import Path
+
+    from airbag_tables.table.lookup import Tables
+
+    return Tables.from_dataset(tables.dataset.drop_vars("lookup_surplus"), Path("plain"))
+
+
+def test_cell_grades_are_the_midpoint_errors(tables, plain) -> None:
     # The stored grade of a cell against independent solves at its check points: its
     # midpoint, and on the k = 0 and no-patch faces the face's midpoint too (the grade
-    # is the largest error over them). Cells picked among those on the k = 0 face and
-    # among the rest.
+    # is the largest error over them), of the interpolation before the surplus (which
+    # makes the table exact there: the next test). Cells picked among those on the
+    # k = 0 face and among the rest.
     cells, points = cell_midpoints(tables)
     grade = tables.dataset["lookup_grade"].values
     assert grade.shape == tables.cell_shape
@@ -154,7 +168,7 @@ def test_cell_grades_are_the_midpoint_errors(tables) -> None:
             continue
         if np.any(bags["Q"] < tables.range("Q")[0]):
             continue
-        look = tables.lookup(*(bags[a] for a in AXES), refine=False)
+        look = plain.lookup(*(bags[a] for a in AXES), refine=False)
         ratio = []
         for i in range(rows.size):
             sol = solve(
@@ -176,6 +190,117 @@ def test_cell_grades_are_the_midpoint_errors(tables) -> None:
     # cells far from the useful region are not checked, and none is beyond the codes
     assert np.any(grade == GRADE_UNCHECKED)
     assert np.all((grade <= 250) | (grade >= GRADE_UNCHECKED))
+
+
+def _complete_cells(surplus: np.ndarray, cells: np.ndarray) -> np.ndarray:
+    """Cells whose every check point has a surplus (the midpoint; on the k = 0 and
+    no-patch faces the face's and their edge's too), worked out from the stored array."""
+    i0, i1, i2, kc, ec = cells.T
+    has = np.isfinite(surplus[..., 0])
+    ok = has[i0, i1, i2, kc + 1, ec + 1]
+    ok &= (kc > 0) | has[i0, i1, i2, 0, ec + 1]
+    ok &= (ec > 0) | has[i0, i1, i2, kc + 1, 0]
+    ok &= (kc > 0) | (ec > 0) | has[i0, i1, i2, 0, 0]
+    return ok
+
+
+def test_the_surplus_makes_the_check_points_exact(tables, plain) -> None:
+    # The table alone returns the direct solve at every check point of a cell whose
+    # check points all landed (the surplus forms reproduce each of them), and the
+    # interpolation before it did not: 3,000 random check points, a third of them on
+    # the k = 0 or no-patch faces, solved here.
+    cells, points = cell_midpoints(tables)
+    surplus = tables.dataset["lookup_surplus"].values
+    assert surplus.shape == (*tables.cell_shape[:3], *(n + 1 for n in tables.cell_shape[3:]), 4)
+    with np.errstate(invalid="ignore"):
+        inside = np.isfinite(points["Q"]) & (points["Q"] >= tables.range("Q")[0])
+    usable = inside & _complete_cells(surplus, cells)
+    face = (points["k"] == 0) | (points["burst_psi"] == 0)
+    rng = np.random.default_rng(29)
+    pick = np.concatenate(
+        [
+            rng.choice(np.flatnonzero(usable & face), 1000, replace=False),
+            rng.choice(np.flatnonzero(usable & ~face), 2000, replace=False),
+        ]
+    )
+    bags = [points[a][pick] for a in AXES]
+    sol = solve_many(*bags)
+    look = tables.lookup(*bags, refine=False)
+    before = plain.lookup(*bags, refine=False)
+    landed = (sol.status == 0) & look.valid
+    assert landed.mean() > 0.95
+    # the surplus is stored to 14 significant bits (6e-5 of itself): sigma, from sigma^2,
+    # is then off by up to about 1.4e-5 where it is small
+    assert np.abs(look.N / sol.N - 1)[landed].max() < 2e-5
+    assert np.abs(look.sigma - sol.sigma)[landed].max() < 1e-4
+    assert np.abs(look.T1 - sol.T1)[landed].max() < 2e-5
+    assert np.percentile(np.abs(before.N / sol.N - 1)[landed], 90) > 1e-3
+
+
+def test_the_surplus_is_continuous_across_cell_faces(tables, plain) -> None:
+    # Points a hair (1e-7 of the axis's span) on either side of a landed-side cell face,
+    # along each of the five axes, at random places on the face: the table's values
+    # there differ no more with the surplus than without it (the interpolation's own
+    # steps, where a stencil shifts or a line is read differently). The surplus applied
+    # cell by cell, each cell's own shares alone, stepped by N p99 0.4-0.9 %, up to 9 %.
+    from airbag_tables.table.check import bags_at
+
+    rng = np.random.default_rng(37)
+    nodes = tables.stages.landed[2]
+    q_lo, q_hi = tables.range("Q")
+    n = 3000
+    for ax, nd in enumerate(nodes):
+        W = np.stack([rng.uniform(x[0], x[-1], n) for x in nodes], axis=-1)
+        face = nd[rng.integers(1, len(nd) - 1, n)]
+        h = 1e-7 * (nd[-1] - nd[0])
+        sides = []
+        for d in (-h, h):
+            W[:, ax] = face + d
+            sides.append(bags_at(tables, W))
+        with np.errstate(invalid="ignore"):
+            inside = [np.isfinite(b["Q"]) & (b["Q"] >= q_lo) & (b["Q"] <= q_hi) for b in sides]
+        ok = inside[0] & inside[1]
+        steps = {}
+        for name, tab in (("with", tables), ("without", plain)):
+            lo, hi = (tab.lookup(*(b[a][ok] for a in AXES), refine=False) for b in sides)
+            v = lo.valid & hi.valid
+            steps[name] = np.abs(hi.N / lo.N - 1)[v], np.abs(hi.sigma - lo.sigma)[v]
+        assert steps["with"][0].size > 0.3 * n
+        for q in range(2):
+            with_, without = steps["with"][q], steps["without"][q]
+            assert np.percentile(with_, 99) <= np.percentile(without, 99) + 1e-5, (ax, q)
+            assert with_.max() <= without.max() + 1e-4, (ax, q)
+
+
+@pytest.mark.parametrize(
+    ("fixed", "gain"),
+    [(None, 0.8), ({"k": 0.0, "burst_psi": 0.0}, 0.9)],
+    ids=["landed side", "basic theory's plane"],
+)
+def test_the_surplus_lowers_the_table_only_error(tables, plain, fixed, gain) -> None:
+    # Off the check points, on an independent random sample of one-stroke landings with
+    # 3 <= N <= 25 g, the table alone with the surplus against its interpolation alone,
+    # both against direct solves. Measured (README, 4,000 and 2,000 points): N p99
+    # 1.23 -> 0.85 % over the landed side, 0.33 -> 0.24 % on the k = 0, no-patch plane
+    # (where the midpoint's surplus alone, without the face forms, made it 0.59 %).
+    from .sampling import region_sample
+
+    pts = region_sample(tables, 1500, seed=31, fixed=fixed, region="landed")
+    args = [pts[a] for a in AXES]
+    sol = solve_many(*args)
+    look, before = tables.lookup(*args, refine=False), plain.lookup(*args, refine=False)
+    ok = look.valid & before.valid
+    assert ok.mean() > 0.97
+    err = {}
+    for name, res in (("with", look), ("without", before)):
+        err[name] = (
+            np.abs(res.N / sol.N - 1)[ok],
+            np.abs(res.sigma - sol.sigma)[ok],
+            np.abs(res.T1 - sol.T1)[ok],
+        )
+    for q, name in enumerate(("N", "sigma", "T1")):
+        p99 = [np.percentile(err[w][q], 99) for w in ("with", "without")]
+        assert p99[0] < gain * p99[1], (name, p99)
 
 
 def test_rough_points_are_solved(tables) -> None:

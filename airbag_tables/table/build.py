@@ -313,10 +313,10 @@ def build(
         todo = [("cells", b) for b in range(n_blocks) if b not in done["cells"]]
         todo += [("lines", b) for b in range(n_line_blocks) if b not in done["lines"]]
         resumed = len(done["cells"]) + len(done["lines"])
-        solved_now, grade = _solve_blocks(
+        solved_now, checked = _solve_blocks(
             grid, todo, done, checkpoints, thresholds, block_cells, config, progress=progress
         )
-    ds = assemble(grid, done["cells"], done["lines"], thresholds, grade=grade)
+    ds = assemble(grid, done["cells"], done["lines"], thresholds, checked=checked)
     ds.attrs["fingerprint"] = checkpoints.fingerprint()
     write_table(ds, out)
     checkpoints.remove()
@@ -422,7 +422,8 @@ def _solve_blocks(
     Returns
     -------
     tuple
-        The cells solved now, and ``lookup_grade``.
+        The cells solved now, and the cell check's ``lookup_grade`` and
+        ``lookup_surplus``.
     """
     from joblib import Parallel, delayed, parallel_config
     from tqdm.auto import tqdm
@@ -430,7 +431,7 @@ def _solve_blocks(
     n_lines = -(-grid.n_lines // BLOCK_LINES)
     todo = sorted(todo, key=lambda t: t[0] != "lines")  # lines first, then cells in order
     ready: collections.deque[int] = collections.deque()  # check chunks to send
-    state: dict[str, Any] = {"check": None, "grade": None}
+    state: dict[str, Any] = {"check": None, "checked": None}
 
     def start_check() -> None:
         check = CellCheck(lookup_side(grid, done["lines"], thresholds))
@@ -474,7 +475,7 @@ def _solve_blocks(
                 if len(result) == 2:  # a chunk of the cell check
                     bar.update(state["check"].record(*result))
                     if state["check"].complete:
-                        state["grade"] = state["check"].grade()
+                        state["checked"] = state["check"].results()
                     continue
                 kind, block, arrays = result
                 checkpoints.save(kind, block, arrays)
@@ -483,7 +484,7 @@ def _solve_blocks(
                 solved_now += _cells_of(kind, arrays)
                 if kind == "lines" and len(done["lines"]) == n_lines:
                     start_check()
-    return solved_now, state["grade"]
+    return solved_now, state["checked"]
 
 
 def _summary(

@@ -7,7 +7,9 @@ own coordinates, where interpolation error peaks (a cell on the k = 0 or no-patc
 also at that face's midpoint); its ``lookup_grade`` is the lookup's largest error there
 over the tolerance (:data:`airbag_tables.core.limits.LOOKUP_TOLERANCE`),
 times ``GRADE_SCALE``. A lookup solves the points of cells graded rough
-(:func:`.interpolation.rough_grade`).
+(:func:`.interpolation.rough_grade`). The same solves give ``lookup_surplus``, the
+interpolation's error at each check point, which the lookup adds back inside the cell
+(:mod:`.surplus`); the grade is of the interpolation before it.
 """
 
 from __future__ import annotations
@@ -20,11 +22,12 @@ import numpy as np
 
 from ..core.limits import CHART_N_RANGE, LOOKUP_TOLERANCE
 from ..solver import Status, solve_many
-from .coords import burst_cap, burst_of, from_smooth, log_q_of
+from .coords import LOOKUP_VARS, burst_cap, burst_of, from_smooth, log_q_of
 from .grid import AXES
 from .interpolation import Source, _stage_parallel
 from .lookup import Tables
 from .schema import GRADE_FAILED, GRADE_SCALE, GRADE_UNCHECKED
+from .surplus import surplus_array
 
 #: Cells are checked where a corner's N lies in the chart range widened by this [g] on
 #: both sides: 2-26 g. Measured (``tests/test_tables.py``): no random one-stroke landing
@@ -139,9 +142,13 @@ def grade_cells(
     cells: np.ndarray,
     points: dict[str, np.ndarray],
     solved: dict[str, np.ndarray],
-) -> np.ndarray:
+) -> dict[str, np.ndarray]:
     """``lookup_grade`` of every landed-side cell from direct solves at its check
-    points (the largest of a cell's points).
+    points (the largest of a cell's points), and ``lookup_surplus``, the
+    interpolation's error at each of them (:mod:`.surplus`).
+
+    Both are of the interpolation alone: ``tables`` has no surplus yet (the surplus
+    makes the lookup exact at the check points, so it cannot grade itself).
 
     Parameters
     ----------
@@ -191,27 +198,32 @@ def grade_cells(
     at = tuple(cells.T)
     grade[at] = 0
     np.maximum.at(grade, at, g)
-    return grade
+    exact = np.stack([np.asarray(solved[v])[idx][both] for v in LOOKUP_VARS], axis=-1)
+    table = np.stack([getattr(look, v)[both] for v in LOOKUP_VARS], axis=-1)
+    surplus = surplus_array(tables.cell_shape, cells, points, idx[both], exact, table)
+    return {"lookup_grade": grade, "lookup_surplus": surplus}
 
 
 def _solve_points(chunk: int, points: dict[str, np.ndarray]) -> tuple[int, dict[str, np.ndarray]]:
     sol = solve_many(*(points[name] for name in AXES))
-    return chunk, {"N": sol.N, "sigma": sol.sigma, "T1": sol.T1, "status": sol.status}
+    return chunk, {**{v: getattr(sol, v) for v in LOOKUP_VARS}, "status": sol.status}
 
 
 class CellCheck:
     """The cell check of one table, in pieces that a scheduler can run in any order.
 
     Only the lookup side of the table is read (:data:`.schema.LOOKUP_LAYOUT` without
-    ``lookup_grade``: the burst threshold, the bounce line and the landed side), so the
-    build starts the check as soon as those are solved, while grid cells are still being
-    solved. The midpoints are solved in chunks of :data:`CHECK_POINTS` (:meth:`task`,
-    :meth:`record`); :meth:`grade` grades the cells once every chunk is in.
+    ``lookup_grade`` and ``lookup_surplus``: the burst threshold, the bounce line and the
+    landed side), so the build starts the check as soon as those are solved, while grid
+    cells are still being solved. The midpoints are solved in chunks of
+    :data:`CHECK_POINTS` (:meth:`task`, :meth:`record`); :meth:`results` grades the
+    cells and gives their surplus once every chunk is in.
 
     Parameters
     ----------
     ds : xarray.Dataset
-        The table's lookup side (or the whole table), without ``lookup_grade``.
+        The table's lookup side (or the whole table), without ``lookup_grade`` and
+        ``lookup_surplus``.
     """
 
     def __init__(self, ds: Any) -> None:
@@ -220,7 +232,7 @@ class CellCheck:
         todo = np.flatnonzero(np.isfinite(self.points["Q"]) & np.isfinite(self.points["burst_psi"]))
         self.size = int(todo.size)
         self.chunks = np.array_split(todo, max(1, -(-todo.size // CHECK_POINTS)))
-        self.solved = {name: np.full(len(self.cells), np.nan) for name in ("N", "sigma", "T1")}
+        self.solved = {name: np.full(len(self.cells), np.nan) for name in LOOKUP_VARS}
         self.solved["status"] = np.full(len(self.cells), -1, dtype=np.int8)
         self._missing = set(range(len(self.chunks)))
 
@@ -243,8 +255,8 @@ class CellCheck:
         """Every chunk solved."""
         return not self._missing
 
-    def grade(self) -> np.ndarray:
-        """``lookup_grade`` over :data:`.schema.CELL_DIMS` (:func:`grade_cells`)."""
+    def results(self) -> dict[str, np.ndarray]:
+        """``lookup_grade`` and ``lookup_surplus`` (:func:`grade_cells`)."""
         return grade_cells(self.tables, self.cells, self.points, self.solved)
 
 
@@ -259,14 +271,14 @@ def check_cells(ds: Any, *, progress: bool = True) -> np.ndarray:
     Parameters
     ----------
     ds : xarray.Dataset
-        The table, without ``lookup_grade``.
+        The table, without ``lookup_grade`` and ``lookup_surplus``.
     progress : bool, optional
         Show a progress bar.
 
     Returns
     -------
-    ndarray of uint8
-        ``lookup_grade`` over :data:`CELL_DIMS`.
+    dict of str to ndarray
+        ``lookup_grade`` and ``lookup_surplus`` (:func:`grade_cells`).
     """
     from joblib import Parallel
     from tqdm.auto import tqdm
@@ -279,7 +291,7 @@ def check_cells(ds: Any, *, progress: bool = True) -> np.ndarray:
     with bar:
         for i, res in runner(check.task(i) for i in range(len(check.chunks))):
             bar.update(check.record(i, res))
-    return check.grade()
+    return check.results()
 
 
 #: Midpoints per joblib task of the cell check.

@@ -46,6 +46,7 @@ from .schema import (
     LINE_DIMS,
     LOOKUP_LAYOUT,
     SCHEMA_VERSION,
+    SURPLUS_DIMS,
 )
 
 #: Cells per joblib task: about a second of work, so scheduling overhead stays small.
@@ -203,12 +204,12 @@ def assemble(
     thresholds: np.ndarray,
     *,
     progress: bool = True,
-    grade: np.ndarray | None = None,
+    checked: dict[str, np.ndarray] | None = None,
 ) -> Any:
     """The table from its solved blocks: the dataset, its cells checked and graded.
 
     The cell check runs under the joblib configuration in force, unless its result is
-    given (``grade``: the build checks the cells while it solves the grid).
+    given (``checked``: the build checks the cells while it solves the grid).
 
     Parameters
     ----------
@@ -220,13 +221,15 @@ def assemble(
         :func:`burst_thresholds` of the grid [psi].
     progress : bool, optional
         Show a progress bar for the cell check.
-    grade : ndarray of uint8, optional
-        ``lookup_grade`` already computed by a :class:`.check.CellCheck` of these lines.
+    checked : dict of str to ndarray, optional
+        ``lookup_grade`` and ``lookup_surplus`` already computed by a
+        :class:`.check.CellCheck` of these lines.
 
     Returns
     -------
     xarray.Dataset
-        Every stored variable, ``lookup_grade`` included, with CF metadata.
+        Every stored variable, ``lookup_grade`` and ``lookup_surplus`` included, with
+        CF metadata.
     """
     arrays = {
         name: np.concatenate([cells[b][name] for b in range(len(cells))])
@@ -234,10 +237,43 @@ def assemble(
     }
     arrays.update(_line_arrays(lines, thresholds))
     ds = to_dataset(grid, arrays)
-    if grade is None:
-        grade = check_cells(ds, progress=progress)
-    ds["lookup_grade"] = (CELL_DIMS, grade, variable_attrs("lookup_grade"))
-    return ds
+    if checked is None:
+        checked = check_cells(ds, progress=progress)
+    return with_check(ds, grid, checked)
+
+
+def with_check(ds: Any, grid: Grid, checked: dict[str, np.ndarray]) -> Any:
+    """``ds`` with the cell check's variables, ``lookup_grade`` and ``lookup_surplus``.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The table without them.
+    grid : Grid
+        Its grid.
+    checked : dict of str to ndarray
+        As :meth:`.check.CellCheck.results` returns them.
+
+    Returns
+    -------
+    xarray.Dataset
+    """
+    ds["lookup_grade"] = (CELL_DIMS, checked["lookup_grade"], variable_attrs("lookup_grade"))
+    # the check points: the first node's face, then each cell's middle, in the
+    # lookup's coordinate (log k on a log-scaled k axis)
+    k_nodes, eta_nodes = grid.axis("k").array, np.asarray(grid.eta)
+    geometric = (grid.axis("k").scale == "log", False)
+    mid = [
+        (np.sqrt(x[:-1] * x[1:]) if geo else 0.5 * (x[:-1] + x[1:])) if len(x) > 1 else x
+        for x, geo in zip((k_nodes, eta_nodes), geometric, strict=True)
+    ]
+    coords = {
+        "k_check": ("k_check", np.r_[k_nodes[0], mid[0]], variable_attrs("k_check")),
+        "eta_check": ("eta_check", np.r_[eta_nodes[0], mid[1]], variable_attrs("eta_check")),
+        "quantity": ("quantity", np.array(["log(N + 1)", "sigma^2", "log(T1)", "E_res"])),
+    }
+    surplus = (SURPLUS_DIMS, checked["lookup_surplus"], variable_attrs("lookup_surplus"))
+    return ds.assign_coords(coords).assign(lookup_surplus=surplus)
 
 
 def table_dataset(grid: Grid, *, progress: bool = False) -> Any:

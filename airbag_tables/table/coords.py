@@ -2,7 +2,7 @@
 
 * The packed quantities and their interpolation coordinates: N, sigma, T1, E_res <->
   log(N + 1), sigma^2, log(T1), E_res (:func:`to_smooth`, :func:`from_smooth_row`,
-  :func:`from_smooth`).
+  :func:`from_smooth`, :func:`shift_smooth_row`).
 * An axis value and its coordinate: log for log-scaled axes (:func:`axis_coordinate`);
   along k on the landed side, the interpolation weights are those of ``log(1 + c k)``,
   ``c = K_LOAD / S`` (:func:`k_stretch`).
@@ -71,6 +71,21 @@ def from_smooth_row(u, N_burst, out, p):
     out[p, 0] = max(math.exp(u[0]) - 1.0, N_burst)
     out[p, 1] = math.sqrt(max(u[1], 0.0))
     out[p, 2] = math.exp(u[2])
+
+
+@njit(cache=True)
+def shift_smooth_row(out, p, du, N_burst):
+    """Move the row ``out[p]`` (N, sigma, T1, E_res) by ``du`` in the interpolation
+    coordinates of :func:`to_smooth`, N kept at least ``N_burst`` [g].
+
+    The lookup adds the cell check's surplus (:mod:`.surplus`) this way, to the values
+    it returns: at a check point the result is then the direct solve's.
+    """
+    out[p, 0] = max(math.exp(math.log(out[p, 0] + 1.0) + du[0]) - 1.0, N_burst)
+    out[p, 1] = math.sqrt(max(out[p, 1] * out[p, 1] + du[1], 0.0))
+    out[p, 2] = out[p, 2] * math.exp(du[2])
+    for q in range(3, out.shape[1]):
+        out[p, q] += du[q]
 
 
 @njit(cache=True)

@@ -118,8 +118,11 @@ def probe_values() -> dict[str, np.ndarray]:
     args = [pts[a] for a in ("Q", "R", "S", "k", "burst_psi")]
     # the probe's cells are coarse, so the check grades every one it covers rough: a
     # third kind looks up the same table with no cell checked, the interpolation alone
-    # (cubic and 2-point stencils)
-    unchecked = ds.assign(lookup_grade=xr.full_like(ds["lookup_grade"], GRADE_UNCHECKED))
+    # (cubic and 2-point stencils), without the check points' surplus
+    unchecked = ds.assign(
+        lookup_grade=xr.full_like(ds["lookup_grade"], GRADE_UNCHECKED),
+        lookup_surplus=xr.full_like(ds["lookup_surplus"], np.nan),
+    )
     kinds = (
         ("lookup", tables, True),
         ("table_only", tables, False),

@@ -32,11 +32,13 @@ from .coords import (
     from_smooth_row,
     k_stretch,
     log_q_of,
+    shift_smooth_row,
     xi_of,
 )
 from .per_line import _per_line
 from .schema import GRADE_SCALE, GRADE_UNCHECKED
 from .stencil import _K_AXIS, _ON_NODE, _interval, _lagrange_k
+from .surplus import correction, work_arrays
 
 
 class Source(enum.IntEnum):
@@ -78,9 +80,13 @@ _CUBIC, _LINEAR, _ROUGH = int(Source.CUBIC), int(Source.LINEAR), int(Source.ROUG
 _INVALID, _BOUNCES = int(Source.INVALID), int(Source.BOUNCES)
 
 
-#: Cells graded above this (half the tolerance) are ``Source.ROUGH``: measured over
-#: 2,000 random useful bags, this keeps the 99th percentile inside the tolerance with a
-#: margin of about a third (README, "Lookup accuracy and speed").
+#: Cells graded above this (half the tolerance) are ``Source.ROUGH``. The grade is the
+#: interpolation's error at the cell's check points before the surplus that makes the
+#: table exact there (:mod:`.surplus`). Measured over 2,000 random useful bags, with the
+#: surplus: p99 N 0.30 %, sigma 0.0011, T1 0.0040 (without it 0.29 %, 0.0016, 0.0045),
+#: 34 % of them solved. At 7 (0.7 of the tolerance) 26 % were solved, p99 N 0.34 %,
+#: sigma 0.0017, T1 0.0053, but the largest T1 error rose from 0.014 to 0.076, in a
+#: cell whose midpoint passed: not taken (README, "Lookup accuracy and speed").
 ROUGH_GRADE: int = GRADE_SCALE // 2
 
 
@@ -271,13 +277,16 @@ def _scratch():
 
 @njit(cache=True)
 def _pipeline_range(
-    bt, qb, land, grade, lines, skip_rough, per_line, b_max, log_q_span, log_sk, k_map,
+    bt, qb, land, grade, surplus, lines, skip_rough, per_line, b_max, log_q_span, log_sk, k_map,
     span_given, U, out, source, log_qb, p0, p1,
 ):  # fmt: skip
     """The three lookup stages for points ``p0:p1`` of ``U`` (log Q, log R, log S, k, burst).
 
     ``bt``, ``qb``, ``land`` are (values, ok, nodes) of the burst threshold, the bounce
-    line and the landed-side table; ``grade`` the landed-side cells' ``lookup_grade``.
+    line and the landed-side table; ``grade`` the landed-side cells' ``lookup_grade``,
+    ``surplus`` their ``lookup_surplus``, added to the values inside the point's cell
+    (:func:`.surplus.correction`, :func:`.coords.shift_smooth_row`), but not with
+    ``span_given``.
     ``lines``: :func:`.coords.lines_log_bounce` of every (R, S, k, eta) line,
     :func:`.per_line.mixed_blocks` and :func:`.per_line.xi_stencils` of the xi nodes.
     With ``per_line`` a point whose stencil mixes kinds of line is read line by line
@@ -314,6 +323,10 @@ def _pipeline_range(
     codes = np.empty(n, dtype=np.int8)
     rough_at = np.empty(n, dtype=np.bool_)
     N_burst_at = np.empty(n)
+    corr_at = np.zeros((n, nq))
+    corrected_at = np.zeros(n, dtype=np.bool_)
+    corr = np.zeros(nq)
+    work = work_arrays(nq)
     m = 0
     line_code, line_beyond, bounce_ok, line_lqb, N_burst = 0, True, False, np.nan, 0.0
     for p in range(p0, p1):
@@ -371,16 +384,24 @@ def _pipeline_range(
                 out[p, q] = np.nan
             source[p] = _ROUGH
             continue
+        # not on the inversion's plane: its margins were measured on the interpolation
+        # alone, and the surplus lost one of 250 random truths' own answers there
+        corrected = not span_given and correction(surplus, land[2], lo, V[0], work, corr)
         if (
             per_line
             and not span_given
             and _per_line(land[0], land[2], lines, U[p, 0], log_q_span, V, scratch, k_map)
         ):
             from_smooth_row(scratch[4], N_burst, out, p)
+            if corrected:
+                shift_smooth_row(out, p, corr, N_burst)
             source[p] = _ROUGH if rough else max(line_code, _CUBIC)
             continue
         for j in range(5):
             VL[m, j] = V[0, j]
+        corrected_at[m] = corrected
+        for q in range(nq):
+            corr_at[m, q] = corr[q]
         at[m], codes[m], rough_at[m], N_burst_at[m] = p, line_code, rough, N_burst
         m += 1
     o4 = np.empty((m, nq))
@@ -394,6 +415,8 @@ def _pipeline_range(
             source[p] = _BOUNCES
         else:
             from_smooth_row(o4[i], N_burst_at[i], out, p)
+            if corrected_at[i]:
+                shift_smooth_row(out, p, corr_at[i], N_burst_at[i])
             source[p] = _ROUGH if rough_at[i] else max(codes[i], s4[i])
 
 
@@ -406,8 +429,8 @@ _CHUNK = 4096
 def _pipeline_parallel(
     bt_v, bt_ok, b0, b1, b2, b3, b4,
     qb_v, qb_ok, q0, q1, q2, q3, q4,
-    la_v, la_ok, l0, l1, l2, l3, l4, grade, lines_lqb, mixed, xi_index, xi_inv, skip_rough,
-    per_line,
+    la_v, la_ok, l0, l1, l2, l3, l4, grade, surplus, lines_lqb, mixed, xi_index, xi_inv,
+    skip_rough, per_line,
     b_max, log_q_span, log_sk, k_map, span_given, U, out, source, log_qb,
 ):  # fmt: skip
     # arrays one by one: numba's parallel loops take no nested tuples of arrays
@@ -418,7 +441,7 @@ def _pipeline_parallel(
             (bt_v, bt_ok, (b0, b1, b2, b3, b4)),
             (qb_v, qb_ok, (q0, q1, q2, q3, q4)),
             (la_v, la_ok, (l0, l1, l2, l3, l4)),
-            grade, (lines_lqb, mixed, xi_index, xi_inv), skip_rough, per_line, b_max,
+            grade, surplus, (lines_lqb, mixed, xi_index, xi_inv), skip_rough, per_line, b_max,
             log_q_span, log_sk, k_map, span_given, U, out, source, log_qb, c * _CHUNK,
             min(n, (c + 1) * _CHUNK),
         )  # fmt: skip

@@ -216,6 +216,18 @@ class Tables:
         else:
             grade = np.full(self.cell_shape, GRADE_UNCHECKED, dtype=np.uint8)
         self._grade = np.ascontiguousarray(grade)
+        # the interpolation's error at the check points, added back inside each cell
+        # (.surplus); read one (k, eta) check point at a time, the file's chunk. A table
+        # being built has none: a first axis of length 0
+        if "lookup_surplus" in arrays:
+            stored = arrays["lookup_surplus"]
+            surplus = np.empty(tuple(stored.shape), dtype=np.float32)
+            for k_i, eta_i in np.ndindex(*surplus.shape[3:5]):
+                key = (*(slice(None),) * 3, k_i, eta_i)
+                surplus[key] = np.asarray(stored[key], dtype=np.float32)
+        else:
+            surplus = np.full((0, 1, 1, 1, 1, len(LOOKUP_VARS)), np.nan, dtype=np.float32)
+        self._surplus = surplus
         self._b_max = self.grid.axis("burst_psi").values[-1]
         self._log_sk = np.array([self.grid.axis(a).scale == "log" for a in ("S", "k")])
         self._k_map = k_map_of(self.grid)
@@ -229,8 +241,9 @@ class Tables:
         Parameters
         ----------
         dataset : xarray.Dataset
-            With the variables of :data:`.schema.LOOKUP_LAYOUT` (``lookup_grade`` may
-            be missing: every cell is then unchecked) and the table's attributes.
+            With the variables of :data:`.schema.LOOKUP_LAYOUT` (``lookup_grade`` and
+            ``lookup_surplus`` may be missing: every cell is then unchecked) and the
+            table's attributes.
         path : Path
             A name for messages.
 
@@ -442,9 +455,11 @@ class Tables:
         rest = (self._b_max, span, self._log_sk, self._k_map, span_given, U, out, source, log_qb)
         if parallel and n >= 2 * _CHUNK:
             flat = [x for v, ok, nodes in (self._bt, self._qb, self._land) for x in (v, ok, *nodes)]
-            _pipeline_parallel(*flat, self._grade, *self._lines, skip_rough, per_line, *rest)
+            _pipeline_parallel(
+                *flat, self._grade, self._surplus, *self._lines, skip_rough, per_line, *rest
+            )
         else:
-            stages = (self._bt, self._qb, self._land, self._grade, self._lines)
+            stages = (self._bt, self._qb, self._land, self._grade, self._surplus, self._lines)
             _pipeline_range(*stages, skip_rough, per_line, *rest, 0, n)
         return out, source
 

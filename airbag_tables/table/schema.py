@@ -18,8 +18,10 @@ from typing import Any
 
 import numpy as np
 
+from .coords import LOOKUP_VARS
+
 #: Version of the table layout; bump when variables, dimensions or meanings change.
-SCHEMA_VERSION: int = 3
+SCHEMA_VERSION: int = 4
 
 #: Dimensions of the grid cubes.
 GRID_DIMS: tuple[str, ...] = ("Q", "R", "S", "k", "burst_psi")
@@ -30,6 +32,11 @@ LINE_DIMS: tuple[str, ...] = ("R", "S_line", "k", "eta")
 LANDED_DIMS: tuple[str, ...] = ("xi", *LINE_DIMS)
 #: Dimensions of ``lookup_grade``: the cells between the lookup table's nodes.
 CELL_DIMS: tuple[str, ...] = tuple(f"{d}_cell" for d in LANDED_DIMS)
+#: Dimensions of ``lookup_surplus``, the interpolation's error at the cell check's
+#: points (:mod:`.surplus`): the cells along xi, R and S_line; along k and eta the
+#: check points, the face at the first node (0) and each cell's midpoint (1 + cell);
+#: the four looked-up quantities in their interpolation coordinates.
+SURPLUS_DIMS: tuple[str, ...] = (*CELL_DIMS[:3], "k_check", "eta_check", "quantity")
 
 #: What a lookup and the inversions read: variable -> dimensions.
 LOOKUP_LAYOUT: dict[str, tuple[str, ...]] = {
@@ -41,6 +48,7 @@ LOOKUP_LAYOUT: dict[str, tuple[str, ...]] = {
     "residual_energy_landed": LANDED_DIMS,
     "status_landed": LANDED_DIMS,
     "lookup_grade": CELL_DIMS,
+    "lookup_surplus": SURPLUS_DIMS,
 }
 #: Global attributes a table must have.
 REQUIRED_ATTRS: tuple[str, ...] = ("schema_version", "grid_spec", "solver")
@@ -58,10 +66,11 @@ LANDED_VARS: tuple[str, ...] = (
 )
 
 
-#: The landed side, the bulk of what a lookup reads: one HDF5 chunk per (k, eta) (every
-#: xi, R and S_line), left in the open file by :func:`open_lookup_arrays` to be read one
-#: chunk at a time.
-CHUNKED_VARS: tuple[str, ...] = (*LANDED_VARS, "status_landed")
+#: The landed side and its surplus, the bulk of what a lookup reads, left in the open
+#: file by :func:`open_lookup_arrays` to be read one chunk at a time: one HDF5 chunk
+#: per (k, eta) (every xi, R and S_line), per (k, eta) check point for the surplus (a
+#: chunk of 0.5 MB: one of 5.7 MB, every eta, took 31 MB of buffers to read, measured).
+CHUNKED_VARS: tuple[str, ...] = (*LANDED_VARS, "status_landed", "lookup_surplus")
 
 
 INT_VARS: tuple[str, ...] = ("status", "bounces", "lifted")
@@ -79,9 +88,14 @@ def encoding(grid: Any) -> dict[str, dict[str, Any]]:
     s_line = len(grid.line_s)  # the lookup side's loading nodes
     enc["Q_bounce"] = {**gz, "chunksizes": (r, s_line, 1, 1)}
     enc["burst_threshold_psi"] = {**gz}
-    for name in CHUNKED_VARS:
+    for name in (*LANDED_VARS, "status_landed"):
         enc[name] = {**gz, "chunksizes": (len(grid.xi), r, s_line, 1, 1)}
     enc["lookup_grade"] = {**gz}
+    sizes = dimension_sizes(grid)
+    enc["lookup_surplus"] = {
+        **gz,
+        "chunksizes": tuple(1 if d in ("k_check", "eta_check") else sizes[d] for d in SURPLUS_DIMS),
+    }
     return enc
 
 
@@ -136,6 +150,9 @@ def dimension_sizes(grid: Any) -> dict[str, int]:
     sizes["S_line"] = len(grid.line_s)
     for name in LANDED_DIMS:
         sizes[f"{name}_cell"] = max(sizes[name] - 1, 1)
+    sizes["k_check"] = sizes["k_cell"] + 1
+    sizes["eta_check"] = sizes["eta_cell"] + 1
+    sizes["quantity"] = len(LOOKUP_VARS)
     return sizes
 
 

@@ -119,10 +119,12 @@ def compile_lookup() -> float:
     grid = _probe_grid()
     cells, lines, thresholds = synthetic_blocks(grid)
     check = CellCheck(lookup_side(grid, lines, thresholds))
-    grade = check.grade()  # nothing solved: every cell fails, none is rough
-    grade[:] = 0
-    is_rough(grade)
-    tables = Tables.from_dataset(assemble(grid, cells, lines, thresholds, grade=grade), Path("-"))
+    checked = check.results()  # nothing solved: every cell fails, none is rough
+    checked["lookup_grade"][:] = 0
+    checked["lookup_surplus"][:] = 0.0  # the correction runs, and changes nothing
+    is_rough(checked["lookup_grade"])
+    ds = assemble(grid, cells, lines, thresholds, checked=checked)
+    tables = Tables.from_dataset(ds, Path("-"))
     # enough points for the lookup's parallel pipeline, as the cell check grades
     args = [probe_points(grid, 2 * _CHUNK + 1)[a] for a in AXES]
     for refine in (False, True):

@@ -1,0 +1,247 @@
+"""The check points' correction of the landed-side table (a hierarchical surplus).
+
+The build's cell check (:mod:`.check`) solves every landed-side cell a data chart draws
+at its midpoint, in the lookup's own coordinates (xi, log R, log S, k, eta), and a cell
+on the k = 0 or no-patch face also at that face's midpoint (and at their common edge's).
+Besides grading the cell, each of those solves gives the interpolation's error there,
+its *surplus* ``s = u(solve) - u(table)`` in the interpolation coordinates
+``u = log(N + 1), sigma^2, log(T1), E_res`` (:func:`.coords.to_smooth`) of the values
+the table returns. The lookup adds a correction built from them to those values
+(:func:`.coords.shift_smooth_row`).
+
+The interpolation error is close to a sum of one bubble ``b(t) = 4 t (1 - t)`` per axis
+(``t``: the point's place in its cell along that axis; 1 at the middle, 0 at the
+nodes). So each cell's surplus is split into a share per axis (:func:`_shares`):
+
+* a cell with its midpoint alone: a fifth of ``s_mid`` to each axis (which axis
+  carries how much is not known);
+* a cell on the k = 0 face: the face's surplus ``s_k`` is the error of the other four
+  axes (a quarter each), ``s_mid - s_k`` the error along k; the same with eta on the
+  no-patch face;
+* a cell on both, with the edge's surplus ``s_e``: a third of ``s_e`` to xi, R and S,
+  ``s_eta_face - s_e`` to k, ``s_k_face - s_e`` to eta, and the rest,
+  ``s_mid - s_k - s_eta + s_e``, to the product ``b_k b_eta``.
+
+The correction is ``sum over the axes of b(t_ax) A_ax``, where ``A_ax`` is the
+axis's share interpolated multilinearly between the middles of the cells around the
+point (a cell without a surplus counts as 0). It is exact at every check point, 0 at
+the table's nodes, and continuous everywhere: across a cell face the shares are
+continuous and the bubble of the axis crossed is 0.
+
+Measured (throw-away comparison, 3,000 random one-stroke landings with 3 <= N <= 25 g,
+table alone): N p99 1.54 -> 0.93 %, max 7.95 -> 3.29 %, sigma 0.0066 -> 0.0043, T1
+0.0151 -> 0.0107; on the basic theory's plane (k = 0, no patch) N 0.31 -> 0.19 %.
+Each cell's shares applied in that cell alone did about as well (N 0.84 %) but jumped
+across cell faces (N p99 0.4-0.9 %, up to 9 %, against 0.0002-0.15 % for the table
+before): not taken. The midpoint's surplus spread evenly without the face forms made
+the basic plane worse (0.33 -> 0.59 %); splitting the k share out of every cell by
+solving at its k faces too gave 0.78 % against 0.85 %: not worth a second solve a cell.
+
+The stored array, ``lookup_surplus``, is over (xi_cell, R_cell, S_line_cell, k_check,
+eta_check, quantity): ``k_check`` 0 is the k = 0 face and ``1 + i`` the midpoint of k
+cell ``i`` (the same along eta), NaN where the check has no landing to compare.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .coords import LOOKUP_VARS, to_smooth
+
+#: Significant bits of the stored surplus (float32 keeps 24): a correction needs few
+#: digits, and rounded ones compress (measured on the default table: 19.2 MB at full
+#: precision, 12.1 MB at 14 bits, the surplus moved by at most 6.1e-5 of itself).
+SURPLUS_BITS: int = 14
+#: Axes of the landed-side table that have a face check point at their first node (k
+#: and eta: :data:`.check.FACE_AXES`), in the order of ``lookup_surplus``'s check dims.
+_K, _ETA = 3, 4
+
+
+def check_indices(cells: np.ndarray, points: dict[str, np.ndarray]) -> tuple[np.ndarray, ...]:
+    """Where each check point's surplus goes in ``lookup_surplus``.
+
+    Parameters
+    ----------
+    cells : ndarray of int64, shape (m, 5)
+        The check points' cells (:func:`.check.cell_midpoints`).
+    points : dict of str to ndarray
+        Their bags; a face point has ``k = 0`` or ``burst_psi = 0`` exactly, a
+        midpoint neither.
+
+    Returns
+    -------
+    tuple of ndarray
+        Indices along (xi_cell, R_cell, S_line_cell, k_check, eta_check).
+    """
+    k_check = np.where(np.asarray(points["k"]) == 0.0, 0, cells[:, _K] + 1)
+    eta_check = np.where(np.asarray(points["burst_psi"]) == 0.0, 0, cells[:, _ETA] + 1)
+    return cells[:, 0], cells[:, 1], cells[:, 2], k_check, eta_check
+
+
+def surplus_array(
+    cell_shape: tuple[int, ...],
+    cells: np.ndarray,
+    points: dict[str, np.ndarray],
+    usable: np.ndarray,
+    exact: np.ndarray,
+    table: np.ndarray,
+) -> np.ndarray:
+    """``lookup_surplus`` from the check's direct solves and the table's plain lookups.
+
+    Parameters
+    ----------
+    cell_shape : tuple of int
+        The landed-side table's cells (xi, R, S_line, k, eta).
+    cells, points : ndarray, dict
+        As :func:`.check.cell_midpoints` returns them.
+    usable : ndarray of int
+        The check points where both the solve and the table give a one-stroke landing.
+    exact, table : ndarray, shape (len(usable), 4)
+        N [g], sigma, T1, E_res [-] there, solved and looked up without a surplus.
+
+    Returns
+    -------
+    ndarray of float32, shape (xi_cell, R_cell, S_line_cell, k_cell + 1, eta_cell + 1, 4)
+        Surplus in log(N + 1), sigma^2, log(T1), E_res; NaN where not measured.
+    """
+    shape = cell_shape
+    out = np.full((*shape[:3], shape[3] + 1, shape[4] + 1, len(LOOKUP_VARS)), np.nan, np.float32)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        s = to_smooth(np.asarray(exact, dtype=np.float64)) - to_smooth(
+            np.asarray(table, dtype=np.float64)
+        )
+    s[~np.isfinite(s).all(axis=-1)] = np.nan
+    at = tuple(i[usable] for i in check_indices(cells, points))
+    out[at] = _rounded(s.astype(np.float32), SURPLUS_BITS)
+    return out
+
+
+def _rounded(x: np.ndarray, bits: int) -> np.ndarray:
+    """float32 ``x`` rounded to ``bits`` significant bits (to nearest; NaN kept)."""
+    drop = 24 - bits
+    u = x.view(np.uint32)
+    r = ((u + np.uint32(1 << (drop - 1))) & np.uint32((0xFFFFFFFF >> drop) << drop)).view(
+        np.float32
+    )
+    return np.where(np.isnan(x), x, r)
+
+
+@njit(cache=True)
+def _shares(sur, active, i0, i1, i2, kc, ec, out):
+    """Split the surplus of cell ``(i0, i1, i2, kc, ec)`` into ``out[ax, q]``: a share
+    per axis (0-4) and the k-eta interaction (5), by the forms of the module's doc
+    (axes of one node, ``active[ax]`` False, get none). False where the cell has none.
+    """
+    k_face = kc == 0 and not math.isnan(sur[i0, i1, i2, 0, ec + 1, 0])
+    e_face = ec == 0 and not math.isnan(sur[i0, i1, i2, kc + 1, 0, 0])
+    both = k_face and e_face and not math.isnan(sur[i0, i1, i2, 0, 0, 0])
+    if k_face and e_face and not both:
+        e_face = False  # both faces but no edge: the k face alone
+    have_mid = not math.isnan(sur[i0, i1, i2, kc + 1, ec + 1, 0])
+    if not (have_mid or k_face or e_face):
+        return False
+    n_other = 0  # the axes that share what the faces leave
+    for ax in range(5):
+        if active[ax] and not (k_face and ax == _K) and not (e_face and ax == _ETA):
+            n_other += 1
+    for q in range(out.shape[1]):
+        fk = sur[i0, i1, i2, 0, ec + 1, q] if k_face else 0.0
+        fe = sur[i0, i1, i2, kc + 1, 0, q] if e_face else 0.0
+        e = sur[i0, i1, i2, 0, 0, q] if both else 0.0
+        if have_mid:
+            m = sur[i0, i1, i2, kc + 1, ec + 1, q]
+        elif both:  # the midpoint as the sum of the faces' shares predicts it
+            m = fk + fe - e
+        else:
+            m = fk + fe
+        if both:
+            rest = e
+            out[_K, q], out[_ETA, q], out[5, q] = fe - e, fk - e, m - fk - fe + e
+        elif k_face:
+            rest = fk
+            out[_K, q], out[5, q] = m - fk, 0.0
+        elif e_face:
+            rest = fe
+            out[_ETA, q], out[5, q] = m - fe, 0.0
+        else:
+            rest = m
+            out[5, q] = 0.0
+        for ax in range(5):
+            if not active[ax]:
+                out[ax, q] = 0.0
+            elif not (k_face and ax == _K) and not (e_face and ax == _ETA):
+                out[ax, q] = rest / n_other
+    return True
+
+
+@njit(cache=True)
+def correction(sur, nodes, lo, V, work, corr):
+    """The correction of the point ``V`` (lookup coordinates) in its cell ``lo``, to
+    ``corr`` (the module's sum of bubbles times shares interpolated between the cells'
+    middles). ``sur``: ``lookup_surplus`` (a table without one has a first axis of
+    length 0); ``nodes``: the landed side's axis nodes; ``work``: :func:`work_arrays`.
+    Returns False (``corr`` untouched) where no cell of the point's neighbourhood has a
+    surplus.
+    """
+    if sur.shape[0] == 0:
+        return False
+    beta, low, w_low, active, share, acc, c = work
+    n_cells = sur.shape[:3]
+    for ax in range(5):
+        nd = nodes[ax]
+        active[ax] = nd.shape[0] > 1
+        if not active[ax]:
+            beta[ax], low[ax], w_low[ax] = 0.0, 0, 1.0
+            continue
+        t = (V[ax] - nd[lo[ax]]) / (nd[lo[ax] + 1] - nd[lo[ax]])
+        t = min(max(t, 0.0), 1.0)
+        beta[ax] = 4.0 * t * (1.0 - t)
+        # the two cells whose middles bracket the point along this axis
+        if t < 0.5:
+            low[ax], w_low[ax] = lo[ax] - 1, 0.5 - t
+        else:
+            low[ax], w_low[ax] = lo[ax], 1.5 - t
+    acc[:] = 0.0
+    found = False
+    for corner in range(32):
+        w = 1.0
+        for ax in range(5):
+            up = (corner >> ax) & 1
+            if up and not active[ax]:
+                w = 0.0
+                break
+            w *= 1.0 - w_low[ax] if up else w_low[ax]
+            n = n_cells[ax] if ax < 3 else sur.shape[ax] - 1
+            c[ax] = min(max(low[ax] + up, 0), n - 1)
+        if w == 0.0:
+            continue
+        if _shares(sur, active, c[0], c[1], c[2], c[3], c[4], share):
+            found = True
+            for i in range(6):
+                for q in range(acc.shape[1]):
+                    acc[i, q] += w * share[i, q]
+    if not found:
+        return False
+    for q in range(corr.shape[0]):
+        total = acc[5, q] * beta[_K] * beta[_ETA]
+        for ax in range(5):
+            total += acc[ax, q] * beta[ax]
+        corr[q] = total
+    return True
+
+
+@njit(cache=True)
+def work_arrays(nq):
+    """Work arrays of :func:`correction` for ``nq`` quantities."""
+    return (
+        np.empty(5),
+        np.empty(5, dtype=np.int64),
+        np.empty(5),
+        np.empty(5, dtype=np.bool_),
+        np.empty((6, nq)),
+        np.empty((6, nq)),
+        np.empty(5, dtype=np.int64),
+    )
