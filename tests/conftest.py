@@ -46,7 +46,7 @@ def check_rough_point_is_solved(tables) -> None:
     from airbag_tables.table.grid import AXES
     from airbag_tables.table.interpolation import ROUGH_GRADE
 
-    cells, points = cell_midpoints(tables)
+    cells, points, _ = cell_midpoints(tables)
     grade = tables.dataset["lookup_grade"].values[tuple(cells.T)]
     lo, hi = tables.range("Q")
     with np.errstate(invalid="ignore"):

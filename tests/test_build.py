@@ -455,6 +455,21 @@ def test_single_node_axes_are_checked_and_refined(tmp_path: Path) -> None:
     assert check["checked"] == summary.checked_cells > 0
     assert 0 < check["rough"] == summary.rough_cells <= check["checked"]
     check_rough_point_is_solved(tables)
+    # every midpoint's surplus is filed as a midpoint's (here each midpoint has k = 0
+    # and no patch, like the faces of a grid with more nodes), and the table alone is
+    # the direct solve there
+    from airbag_tables import solve_many
+    from airbag_tables.table.check import cell_midpoints
+
+    _cells, points, faces = cell_midpoints(tables)
+    mid = ~faces.any(axis=1) & np.isfinite(points["Q"])
+    assert np.all(points["k"][mid] == 0)
+    assert np.all(points["burst_psi"][mid] == 0)
+    args = [points[a][mid] for a in ("Q", "R", "S", "k", "burst_psi")]
+    sol, look = solve_many(*args), tables.lookup(*args, refine=False)
+    ok = (sol.status == 0) & look.valid
+    assert ok.sum() > 10
+    np.testing.assert_allclose(look.N[ok], sol.N[ok], rtol=2e-5)
 
 
 @pytest.mark.parametrize(

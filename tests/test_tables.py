@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import shutil
 
 import numpy as np
@@ -145,7 +146,7 @@ def test_cell_grades_are_the_midpoint_errors(tables, plain) -> None:
     # is the largest error over them), of the interpolation before the surplus (which
     # makes the table exact there: the next test). Cells picked among those on the
     # k = 0 face and among the rest.
-    cells, points = cell_midpoints(tables)
+    cells, points, _ = cell_midpoints(tables)
     grade = tables.dataset["lookup_grade"].values
     assert grade.shape == tables.cell_shape
     key = np.ravel_multi_index(tuple(cells.T), tables.cell_shape)
@@ -209,13 +210,15 @@ def test_the_surplus_makes_the_check_points_exact(tables, plain) -> None:
     # check points all landed (the surplus forms reproduce each of them), and the
     # interpolation before it did not: 3,000 random check points, a third of them on
     # the k = 0 or no-patch faces, solved here.
-    cells, points = cell_midpoints(tables)
+    cells, points, faces = cell_midpoints(tables)
     surplus = tables.dataset["lookup_surplus"].values
     assert surplus.shape == (*tables.cell_shape[:3], *(n + 1 for n in tables.cell_shape[3:]), 4)
     with np.errstate(invalid="ignore"):
         inside = np.isfinite(points["Q"]) & (points["Q"] >= tables.range("Q")[0])
     usable = inside & _complete_cells(surplus, cells)
-    face = (points["k"] == 0) | (points["burst_psi"] == 0)
+    face = faces.any(axis=1)
+    assert np.all(points["k"][faces[:, 0]] == 0)
+    assert np.all(points["burst_psi"][faces[:, 1]] == 0)
     rng = np.random.default_rng(29)
     pick = np.concatenate(
         [
@@ -234,24 +237,31 @@ def test_the_surplus_makes_the_check_points_exact(tables, plain) -> None:
     assert np.abs(look.N / sol.N - 1)[landed].max() < 2e-5
     assert np.abs(look.sigma - sol.sigma)[landed].max() < 1e-4
     assert np.abs(look.T1 - sol.T1)[landed].max() < 2e-5
+    assert np.abs(look.residual_energy - sol.residual_energy)[landed].max() < 1e-5
     assert np.percentile(np.abs(before.N / sol.N - 1)[landed], 90) > 1e-3
 
 
 def test_the_surplus_is_continuous_across_cell_faces(tables, plain) -> None:
     # Points a hair (1e-7 of the axis's span) on either side of a landed-side cell face,
-    # along each of the five axes, at random places on the face: the table's values
-    # there differ no more with the surplus than without it (the interpolation's own
-    # steps, where a stencil shifts or a line is read differently). The surplus applied
-    # cell by cell, each cell's own shares alone, stepped by N p99 0.4-0.9 %, up to 9 %.
+    # and of a cell's middle (where the cells whose shares are interpolated change),
+    # along each of the five axes, at random places: the correction (the values with
+    # the surplus less those without, in log(N + 1), sigma^2 and log(T1)) is the same on
+    # both sides, while the interpolation itself may step there (where a stencil shifts
+    # or a line is read differently). The surplus applied cell by cell, each cell's own
+    # shares alone, stepped by N p99 0.4-0.9 %, up to 9 %. (N is kept at least the
+    # burst instant's retardation, and sigma^2 at least 0: a few points where that
+    # bites on one side only are allowed.)
     from airbag_tables.table.check import bags_at
 
     rng = np.random.default_rng(37)
     nodes = tables.stages.landed[2]
     q_lo, q_hi = tables.range("Q")
     n = 3000
-    for ax, nd in enumerate(nodes):
+    for ax, where in itertools.product(range(5), ("face", "middle")):
+        nd = nodes[ax]
         W = np.stack([rng.uniform(x[0], x[-1], n) for x in nodes], axis=-1)
-        face = nd[rng.integers(1, len(nd) - 1, n)]
+        j = rng.integers(1, len(nd) - 1, n)
+        face = nd[j] if where == "face" else 0.5 * (nd[j] + nd[j + 1])
         h = 1e-7 * (nd[-1] - nd[0])
         sides = []
         for d in (-h, h):
@@ -260,16 +270,25 @@ def test_the_surplus_is_continuous_across_cell_faces(tables, plain) -> None:
         with np.errstate(invalid="ignore"):
             inside = [np.isfinite(b["Q"]) & (b["Q"] >= q_lo) & (b["Q"] <= q_hi) for b in sides]
         ok = inside[0] & inside[1]
-        steps = {}
-        for name, tab in (("with", tables), ("without", plain)):
-            lo, hi = (tab.lookup(*(b[a][ok] for a in AXES), refine=False) for b in sides)
-            v = lo.valid & hi.valid
-            steps[name] = np.abs(hi.N / lo.N - 1)[v], np.abs(hi.sigma - lo.sigma)[v]
-        assert steps["with"][0].size > 0.3 * n
-        for q in range(2):
-            with_, without = steps["with"][q], steps["without"][q]
-            assert np.percentile(with_, 99) <= np.percentile(without, 99) + 1e-5, (ax, q)
-            assert with_.max() <= without.max() + 1e-4, (ax, q)
+        corr = []
+        for b in sides:
+            args = [b[a][ok] for a in AXES]
+            w, p = tables.lookup(*args, refine=False), plain.lookup(*args, refine=False)
+            corr.append(
+                (
+                    np.log((w.N + 1) / (p.N + 1)),
+                    w.sigma**2 - p.sigma**2,
+                    np.log(w.T1 / p.T1),
+                )
+            )
+        v = np.isfinite(corr[0][0]) & np.isfinite(corr[1][0])
+        assert v.sum() > 0.3 * n
+        moved = 0
+        for q in range(3):
+            step = np.abs(corr[1][q] - corr[0][q])[v]
+            assert np.mean(step > 1e-6) < 0.01, (ax, where, q)
+            moved = max(moved, np.percentile(np.abs(corr[0][q][v]), 90))
+        assert moved > 1e-4  # the surplus is at work here
 
 
 @pytest.mark.parametrize(
@@ -280,9 +299,9 @@ def test_the_surplus_is_continuous_across_cell_faces(tables, plain) -> None:
 def test_the_surplus_lowers_the_table_only_error(tables, plain, fixed, gain) -> None:
     # Off the check points, on an independent random sample of one-stroke landings with
     # 3 <= N <= 25 g, the table alone with the surplus against its interpolation alone,
-    # both against direct solves. Measured (README, 4,000 and 2,000 points): N p99
-    # 1.23 -> 0.85 % over the landed side, 0.33 -> 0.24 % on the k = 0, no-patch plane
-    # (where the midpoint's surplus alone, without the face forms, made it 0.59 %).
+    # both against direct solves, over the landed side and on the k = 0, no-patch plane
+    # (where the midpoint's surplus spread evenly, without the face forms, made it
+    # worse). Measured: README, "Lookup accuracy and speed".
     from .sampling import region_sample
 
     pts = region_sample(tables, 1500, seed=31, fixed=fixed, region="landed")

@@ -40,9 +40,9 @@ _GLOSSARY: dict[str, tuple[str, str]] = {
     "lookup_surplus": (
         "1",
         "interpolation error at the cell check's points, in log(N + 1), sigma^2, log(T1) "
-        "and E_res, added back inside each cell (NaN: not measured)",
+        "and E_res, which the lookup adds back (NaN: not measured)",
     ),
-    "k_check": ("1", "fabric stretch k of the cell check's points (first: the k = 0 face)"),
+    "k_check": ("1", "fabric stretch k of the cell check's points (first: its first node's face)"),
     "eta_check": ("1", "burst coordinate eta of the cell check's points (first: no patch)"),
     "lifted": ("1", "the bag lifts the load again after impact (1) or not (0)"),
     "status": ("1", "outcome of the integration"),

@@ -44,7 +44,7 @@ CHECK_MARGIN_N: float = 1.0
 FACE_AXES: tuple[int, ...] = (3, 4)
 
 
-def cell_midpoints(tables: Tables) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+def cell_midpoints(tables: Tables) -> tuple[np.ndarray, dict[str, np.ndarray], np.ndarray]:
     """The landed-side cells a data chart draws, and the bags at which they are checked.
 
     A cell is checked when one of its corners has N in the chart range widened by
@@ -68,6 +68,9 @@ def cell_midpoints(tables: Tables) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     points : dict of str to ndarray
         ``Q``, ``R``, ``S``, ``k``, ``burst_psi`` of the check points, [-] and [psi];
         Q is NaN where the table has no bounce line there.
+    faces : ndarray of bool, shape (m, 2)
+        Whether each point lies on its cell's first-node face along k and along eta
+        (both: their edge; neither: the cell's midpoint).
     """
     st = tables.stages
     values, _, nodes = st.landed
@@ -87,6 +90,7 @@ def cell_midpoints(tables: Tables) -> tuple[np.ndarray, dict[str, np.ndarray]]:
         W[:, ax] = nd[i] if len(nd) == 1 else 0.5 * (nd[i] + nd[i + 1])
     # the cells on the planes where lookups sit on a node, at their face's midpoint too
     cells_all, W_all = [cells], [W]
+    flags_all = [np.zeros((len(cells), len(FACE_AXES)), dtype=bool)]
     on_face = [ax for ax in FACE_AXES if len(nodes[ax]) > 1 and nodes[ax][0] == 0.0]
     for n_faces in range(1, len(on_face) + 1):
         for faces in itertools.combinations(on_face, n_faces):
@@ -95,7 +99,11 @@ def cell_midpoints(tables: Tables) -> tuple[np.ndarray, dict[str, np.ndarray]]:
             Wf[:, list(faces)] = 0.0
             cells_all.append(cells[sel])
             W_all.append(Wf)
-    return np.concatenate(cells_all), bags_at(tables, np.concatenate(W_all))
+            flags = np.zeros((int(sel.sum()), len(FACE_AXES)), dtype=bool)
+            flags[:, [FACE_AXES.index(ax) for ax in faces]] = True
+            flags_all.append(flags)
+    points = bags_at(tables, np.concatenate(W_all))
+    return np.concatenate(cells_all), points, np.concatenate(flags_all)
 
 
 def bags_at(tables: Tables, W: np.ndarray) -> dict[str, np.ndarray]:
@@ -141,6 +149,7 @@ def grade_cells(
     tables: Tables,
     cells: np.ndarray,
     points: dict[str, np.ndarray],
+    faces: np.ndarray,
     solved: dict[str, np.ndarray],
 ) -> dict[str, np.ndarray]:
     """``lookup_grade`` of every landed-side cell from direct solves at its check
@@ -154,18 +163,20 @@ def grade_cells(
     ----------
     tables : Tables
         The table being checked.
-    cells, points : ndarray, dict
+    cells, points, faces : ndarray, dict, ndarray
         As returned by :func:`cell_midpoints`.
     solved : dict of str to ndarray
-        ``N`` [g], ``sigma``, ``T1`` [-] and ``status`` of direct solves at the
-        points (anything where Q is NaN).
+        ``N`` [g], ``sigma``, ``T1``, ``residual_energy`` [-] and ``status`` of direct
+        solves at the points (anything where Q is NaN).
 
     Returns
     -------
-    ndarray of uint8, shape ``tables.cell_shape``
-        ``ceil(GRADE_SCALE * max(err_N / tol_N, err_sigma / tol_sigma,
-        err_T1 / tol_T1))`` (at most 250), ``GRADE_UNCHECKED`` away from the chart's
-        range, ``GRADE_FAILED`` where the lookup fails at the midpoint.
+    dict of str to ndarray
+        ``lookup_grade``, uint8 of shape ``tables.cell_shape``: ``ceil(GRADE_SCALE *
+        max(err_N / tol_N, err_sigma / tol_sigma, err_T1 / tol_T1))`` (at most 250),
+        ``GRADE_UNCHECKED`` away from the chart's range, ``GRADE_FAILED`` where the
+        lookup fails at the midpoint; ``lookup_surplus``, as
+        :func:`.surplus.surplus_array` returns it.
     """
     grade = np.full(tables.cell_shape, GRADE_UNCHECKED, dtype=np.uint8)
     g = np.full(len(cells), GRADE_FAILED, dtype=np.uint8)
@@ -191,16 +202,13 @@ def grade_cells(
     g[idx] = g_idx
     # a face point outside the table (no bounce line there, or Q beyond its range) is
     # where no lookup lands: it does not count (a midpoint's, as before, fails the cell)
-    key = np.ravel_multi_index(tuple(cells.T), tables.cell_shape)
-    face = np.ones(len(cells), dtype=bool)
-    face[np.unique(key, return_index=True)[1]] = False  # each cell's first: its midpoint
-    g[face & ~inside] = 0
+    g[faces.any(axis=1) & ~inside] = 0
     at = tuple(cells.T)
     grade[at] = 0
     np.maximum.at(grade, at, g)
     exact = np.stack([np.asarray(solved[v])[idx][both] for v in LOOKUP_VARS], axis=-1)
     table = np.stack([getattr(look, v)[both] for v in LOOKUP_VARS], axis=-1)
-    surplus = surplus_array(tables.cell_shape, cells, points, idx[both], exact, table)
+    surplus = surplus_array(tables.cell_shape, cells, faces, idx[both], exact, table)
     return {"lookup_grade": grade, "lookup_surplus": surplus}
 
 
@@ -228,7 +236,7 @@ class CellCheck:
 
     def __init__(self, ds: Any) -> None:
         self.tables = Tables.from_dataset(ds, Path("table being built"))
-        self.cells, self.points = cell_midpoints(self.tables)
+        self.cells, self.points, self.faces = cell_midpoints(self.tables)
         todo = np.flatnonzero(np.isfinite(self.points["Q"]) & np.isfinite(self.points["burst_psi"]))
         self.size = int(todo.size)
         self.chunks = np.array_split(todo, max(1, -(-todo.size // CHECK_POINTS)))
@@ -257,10 +265,10 @@ class CellCheck:
 
     def results(self) -> dict[str, np.ndarray]:
         """``lookup_grade`` and ``lookup_surplus`` (:func:`grade_cells`)."""
-        return grade_cells(self.tables, self.cells, self.points, self.solved)
+        return grade_cells(self.tables, self.cells, self.points, self.faces, self.solved)
 
 
-def check_cells(ds: Any, *, progress: bool = True) -> np.ndarray:
+def check_cells(ds: Any, *, progress: bool = True) -> dict[str, np.ndarray]:
     """Check the lookup in every landed-side cell a data chart draws.
 
     Solves each cell's check points (:func:`cell_midpoints`) directly, in parallel

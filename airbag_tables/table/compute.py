@@ -47,6 +47,7 @@ from .schema import (
     LOOKUP_LAYOUT,
     SCHEMA_VERSION,
     SURPLUS_DIMS,
+    SURPLUS_QUANTITIES,
 )
 
 #: Cells per joblib task: about a second of work, so scheduling overhead stays small.
@@ -259,8 +260,8 @@ def with_check(ds: Any, grid: Grid, checked: dict[str, np.ndarray]) -> Any:
     xarray.Dataset
     """
     ds["lookup_grade"] = (CELL_DIMS, checked["lookup_grade"], variable_attrs("lookup_grade"))
-    # the check points: the first node's face, then each cell's middle, in the
-    # lookup's coordinate (log k on a log-scaled k axis)
+    # the check points' k and eta: the first node's face, then each cell's middle (the
+    # middle in log k on a log-scaled k axis, the lookup's coordinate)
     k_nodes, eta_nodes = grid.axis("k").array, np.asarray(grid.eta)
     geometric = (grid.axis("k").scale == "log", False)
     mid = [
@@ -270,7 +271,7 @@ def with_check(ds: Any, grid: Grid, checked: dict[str, np.ndarray]) -> Any:
     coords = {
         "k_check": ("k_check", np.r_[k_nodes[0], mid[0]], variable_attrs("k_check")),
         "eta_check": ("eta_check", np.r_[eta_nodes[0], mid[1]], variable_attrs("eta_check")),
-        "quantity": ("quantity", np.array(["log(N + 1)", "sigma^2", "log(T1)", "E_res"])),
+        "quantity": ("quantity", np.array(SURPLUS_QUANTITIES)),
     }
     surplus = (SURPLUS_DIMS, checked["lookup_surplus"], variable_attrs("lookup_surplus"))
     return ds.assign_coords(coords).assign(lookup_surplus=surplus)

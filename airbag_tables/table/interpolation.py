@@ -82,11 +82,10 @@ _INVALID, _BOUNCES = int(Source.INVALID), int(Source.BOUNCES)
 
 #: Cells graded above this (half the tolerance) are ``Source.ROUGH``. The grade is the
 #: interpolation's error at the cell's check points before the surplus that makes the
-#: table exact there (:mod:`.surplus`). Measured over 2,000 random useful bags, with the
-#: surplus: p99 N 0.30 %, sigma 0.0011, T1 0.0040 (without it 0.29 %, 0.0016, 0.0045),
-#: 34 % of them solved. At 7 (0.7 of the tolerance) 26 % were solved, p99 N 0.34 %,
-#: sigma 0.0017, T1 0.0053, but the largest T1 error rose from 0.014 to 0.076, in a
-#: cell whose midpoint passed: not taken (README, "Lookup accuracy and speed").
+#: table exact there (:mod:`.surplus`). Measured over 2,000 random useful bags, this
+#: keeps the 99th percentile inside the tolerance with a margin of about a third; 0.7 of
+#: the tolerance solved fewer but let a larger largest error through (README, "Lookup
+#: accuracy and speed").
 ROUGH_GRADE: int = GRADE_SCALE // 2
 
 
@@ -284,9 +283,9 @@ def _pipeline_range(
 
     ``bt``, ``qb``, ``land`` are (values, ok, nodes) of the burst threshold, the bounce
     line and the landed-side table; ``grade`` the landed-side cells' ``lookup_grade``,
-    ``surplus`` their ``lookup_surplus``, added to the values inside the point's cell
-    (:func:`.surplus.correction`, :func:`.coords.shift_smooth_row`), but not with
-    ``span_given``.
+    ``surplus`` their ``lookup_surplus``, from which the point's correction is built
+    (:func:`.surplus.correction`, from the cells around it) and added to its values
+    (:func:`.coords.shift_smooth_row`), but not with ``span_given``.
     ``lines``: :func:`.coords.lines_log_bounce` of every (R, S, k, eta) line,
     :func:`.per_line.mixed_blocks` and :func:`.per_line.xi_stencils` of the xi nodes.
     With ``per_line`` a point whose stencil mixes kinds of line is read line by line

@@ -221,7 +221,12 @@ class Tables:
         # being built has none: a first axis of length 0
         if "lookup_surplus" in arrays:
             stored = arrays["lookup_surplus"]
-            surplus = np.empty(tuple(stored.shape), dtype=np.float32)
+            cs = self.cell_shape
+            expected = (*cs[:3], cs[3] + 1, cs[4] + 1, len(LOOKUP_VARS))
+            if tuple(stored.shape) != expected:  # the compiled correction does not check
+                msg = f"lookup_surplus has shape {tuple(stored.shape)}, expected {expected}"
+                raise ValueError(msg)
+            surplus = np.empty(expected, dtype=np.float32)
             for k_i, eta_i in np.ndindex(*surplus.shape[3:5]):
                 key = (*(slice(None),) * 3, k_i, eta_i)
                 surplus[key] = np.asarray(stored[key], dtype=np.float32)

@@ -18,8 +18,6 @@ from typing import Any
 
 import numpy as np
 
-from .coords import LOOKUP_VARS
-
 #: Version of the table layout; bump when variables, dimensions or meanings change.
 SCHEMA_VERSION: int = 4
 
@@ -37,6 +35,9 @@ CELL_DIMS: tuple[str, ...] = tuple(f"{d}_cell" for d in LANDED_DIMS)
 #: check points, the face at the first node (0) and each cell's midpoint (1 + cell);
 #: the four looked-up quantities in their interpolation coordinates.
 SURPLUS_DIMS: tuple[str, ...] = (*CELL_DIMS[:3], "k_check", "eta_check", "quantity")
+#: The ``quantity`` labels of ``lookup_surplus``: the interpolation coordinates of the
+#: looked-up N, sigma, T1 and E_res (:data:`.coords.LOOKUP_VARS`, :func:`.coords.to_smooth`).
+SURPLUS_QUANTITIES: tuple[str, ...] = ("log(N + 1)", "sigma^2", "log(T1)", "E_res")
 
 #: What a lookup and the inversions read: variable -> dimensions.
 LOOKUP_LAYOUT: dict[str, tuple[str, ...]] = {
@@ -70,7 +71,8 @@ LANDED_VARS: tuple[str, ...] = (
 #: file by :func:`open_lookup_arrays` to be read one chunk at a time: one HDF5 chunk
 #: per (k, eta) (every xi, R and S_line), per (k, eta) check point for the surplus (a
 #: chunk of 0.5 MB: one of 5.7 MB, every eta, took 31 MB of buffers to read, measured).
-CHUNKED_VARS: tuple[str, ...] = (*LANDED_VARS, "status_landed", "lookup_surplus")
+LANDED_CHUNKED: tuple[str, ...] = (*LANDED_VARS, "status_landed")
+CHUNKED_VARS: tuple[str, ...] = (*LANDED_CHUNKED, "lookup_surplus")
 
 
 INT_VARS: tuple[str, ...] = ("status", "bounces", "lifted")
@@ -88,7 +90,7 @@ def encoding(grid: Any) -> dict[str, dict[str, Any]]:
     s_line = len(grid.line_s)  # the lookup side's loading nodes
     enc["Q_bounce"] = {**gz, "chunksizes": (r, s_line, 1, 1)}
     enc["burst_threshold_psi"] = {**gz}
-    for name in (*LANDED_VARS, "status_landed"):
+    for name in LANDED_CHUNKED:
         enc[name] = {**gz, "chunksizes": (len(grid.xi), r, s_line, 1, 1)}
     enc["lookup_grade"] = {**gz}
     sizes = dimension_sizes(grid)
@@ -152,7 +154,7 @@ def dimension_sizes(grid: Any) -> dict[str, int]:
         sizes[f"{name}_cell"] = max(sizes[name] - 1, 1)
     sizes["k_check"] = sizes["k_cell"] + 1
     sizes["eta_check"] = sizes["eta_cell"] + 1
-    sizes["quantity"] = len(LOOKUP_VARS)
+    sizes["quantity"] = len(SURPLUS_QUANTITIES)
     return sizes
 
 

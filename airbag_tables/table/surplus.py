@@ -9,9 +9,10 @@ its *surplus* ``s = u(solve) - u(table)`` in the interpolation coordinates
 the table returns. The lookup adds a correction built from them to those values
 (:func:`.coords.shift_smooth_row`).
 
-The interpolation error is close to a sum of one bubble ``b(t) = 4 t (1 - t)`` per axis
-(``t``: the point's place in its cell along that axis; 1 at the middle, 0 at the
-nodes). So each cell's surplus is split into a share per axis (:func:`_shares`):
+The interpolation error is close to a sum of one bubble ``b(t) = 4 t (1 - t)`` per axis,
+``t`` the point's place in its cell along that axis (the bubble is 1 at the cell's
+middle, ``t = 0.5``, and 0 at its nodes). So each cell's surplus is split into a share
+per axis (:func:`_shares`):
 
 * a cell with its midpoint alone: a fifth of ``s_mid`` to each axis (which axis
   carries how much is not known);
@@ -22,20 +23,19 @@ nodes). So each cell's surplus is split into a share per axis (:func:`_shares`):
   ``s_eta_face - s_e`` to k, ``s_k_face - s_e`` to eta, and the rest,
   ``s_mid - s_k - s_eta + s_e``, to the product ``b_k b_eta``.
 
-The correction is ``sum over the axes of b(t_ax) A_ax``, where ``A_ax`` is the
+The correction is the sum over the axes of ``b(t_ax) A_ax``, where ``A_ax`` is the
 axis's share interpolated multilinearly between the middles of the cells around the
-point (a cell without a surplus counts as 0). It is exact at every check point, 0 at
-the table's nodes, and continuous everywhere: across a cell face the shares are
-continuous and the bubble of the axis crossed is 0.
+point (a cell without a surplus counts as 0). So:
 
-Measured (throw-away comparison, 3,000 random one-stroke landings with 3 <= N <= 25 g,
-table alone): N p99 1.54 -> 0.93 %, max 7.95 -> 3.29 %, sigma 0.0066 -> 0.0043, T1
-0.0151 -> 0.0107; on the basic theory's plane (k = 0, no patch) N 0.31 -> 0.19 %.
-Each cell's shares applied in that cell alone did about as well (N 0.84 %) but jumped
-across cell faces (N p99 0.4-0.9 %, up to 9 %, against 0.0002-0.15 % for the table
-before): not taken. The midpoint's surplus spread evenly without the face forms made
-the basic plane worse (0.33 -> 0.59 %); splitting the k share out of every cell by
-solving at its k faces too gave 0.78 % against 0.85 %: not worth a second solve a cell.
+* at every check point of a cell whose check points all have a surplus, the lookup
+  returns the check's direct solve (to the surplus's stored precision); where one of
+  them has none (no landing there), the forms fall back to the others;
+* at the table's nodes (all five coordinates on nodes) every bubble is 0 and the
+  correction too; on a node of fewer axes it is not (the other axes' shares remain);
+* the correction is continuous: across a cell face the shares are continuous and the
+  bubble of the axis crossed is 0. (Each cell's own shares applied in that cell
+  alone stepped across the faces; what was measured, and the figures of the
+  correction: the README, "Lookup accuracy and speed".)
 
 The stored array, ``lookup_surplus``, is over (xi_cell, R_cell, S_line_cell, k_check,
 eta_check, quantity): ``k_check`` 0 is the k = 0 face and ``1 + i`` the midpoint of k
@@ -50,6 +50,9 @@ import numpy as np
 from numba import njit
 
 from .coords import LOOKUP_VARS, to_smooth
+from .schema import SURPLUS_QUANTITIES
+
+assert len(SURPLUS_QUANTITIES) == len(LOOKUP_VARS)  # the file's labels, one a quantity
 
 #: Significant bits of the stored surplus (float32 keeps 24): a correction needs few
 #: digits, and rounded ones compress (measured on the default table: 19.2 MB at full
@@ -60,31 +63,31 @@ SURPLUS_BITS: int = 14
 _K, _ETA = 3, 4
 
 
-def check_indices(cells: np.ndarray, points: dict[str, np.ndarray]) -> tuple[np.ndarray, ...]:
+def check_indices(cells: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, ...]:
     """Where each check point's surplus goes in ``lookup_surplus``.
 
     Parameters
     ----------
     cells : ndarray of int64, shape (m, 5)
         The check points' cells (:func:`.check.cell_midpoints`).
-    points : dict of str to ndarray
-        Their bags; a face point has ``k = 0`` or ``burst_psi = 0`` exactly, a
-        midpoint neither.
+    faces : ndarray of bool, shape (m, 2)
+        Whether each lies on its cell's first-node face along k and along eta
+        (:func:`.check.cell_midpoints`).
 
     Returns
     -------
     tuple of ndarray
         Indices along (xi_cell, R_cell, S_line_cell, k_check, eta_check).
     """
-    k_check = np.where(np.asarray(points["k"]) == 0.0, 0, cells[:, _K] + 1)
-    eta_check = np.where(np.asarray(points["burst_psi"]) == 0.0, 0, cells[:, _ETA] + 1)
+    k_check = np.where(faces[:, 0], 0, cells[:, _K] + 1)
+    eta_check = np.where(faces[:, 1], 0, cells[:, _ETA] + 1)
     return cells[:, 0], cells[:, 1], cells[:, 2], k_check, eta_check
 
 
 def surplus_array(
     cell_shape: tuple[int, ...],
     cells: np.ndarray,
-    points: dict[str, np.ndarray],
+    faces: np.ndarray,
     usable: np.ndarray,
     exact: np.ndarray,
     table: np.ndarray,
@@ -95,7 +98,7 @@ def surplus_array(
     ----------
     cell_shape : tuple of int
         The landed-side table's cells (xi, R, S_line, k, eta).
-    cells, points : ndarray, dict
+    cells, faces : ndarray
         As :func:`.check.cell_midpoints` returns them.
     usable : ndarray of int
         The check points where both the solve and the table give a one-stroke landing.
@@ -114,7 +117,7 @@ def surplus_array(
             np.asarray(table, dtype=np.float64)
         )
     s[~np.isfinite(s).all(axis=-1)] = np.nan
-    at = tuple(i[usable] for i in check_indices(cells, points))
+    at = tuple(i[usable] for i in check_indices(cells, faces))
     out[at] = _rounded(s.astype(np.float32), SURPLUS_BITS)
     return out
 

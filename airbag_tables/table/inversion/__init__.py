@@ -18,7 +18,8 @@ direct (Q, R) scan where it rises), so the contour ``N = N_t`` is one orifice
 The table traces the contour first: ``Tables.lookup(..., refine=False)`` on each of
 the table's R nodes, along the landed-side coordinate ``xi`` from
 ``Tables.bounce_line`` (cached per plane), and one more lookup at each row's
-crossing (the table-only values, without the lookup's argument checks). Where the
+crossing (the table-only values of the interpolation alone, without the check
+points' surplus and the lookup's argument checks). Where the
 target is crossed between two rows, Newton's method with Broyden's updates on direct
 solves in (log Q, log R) converges from there (six or seven solves), MINPACK's hybrid
 method (``scipy.optimize.root``) where Newton's does not; where neither does, Brent's

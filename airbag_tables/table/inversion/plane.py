@@ -174,8 +174,9 @@ def _table_only(
     that is larger (0), to the table's largest Q (1). Returns the values (shape of
     ``xi`` by N, sigma, T1, E_res), the :class:`Source` codes and log Q of each point's
     bounce line (NaN where its line has none): the same numbers for points inside the
-    table, without the argument checks, whose fixed cost is most of a plane's few
-    hundred points."""
+    table, but without the check points' surplus (:mod:`..surplus`: the inversion's
+    margins were measured on the interpolation alone) and without the argument
+    checks, whose fixed cost is most of a plane's few hundred points."""
     return _table_only_at(tables, _points(tables, xi, R), xi.shape, S, k, burst_psi)
 
 
