@@ -144,6 +144,30 @@ def test_the_landed_side_read_chunk_by_chunk_is_the_stored_one(copy) -> None:
     assert 0.3 * surplus.size < np.count_nonzero(np.isfinite(surplus)) < surplus.size
 
 
+def test_a_written_table_is_readable_by_others_as_the_umask_allows(tmp_path) -> None:
+    # write_table goes through a private temporary file (mkstemp: 0600); the table it
+    # renames into place has the permissions of any new file (0666 less the umask), and
+    # the same numbers as the shipped one
+    import os
+    import stat
+
+    import xarray as xr
+
+    from airbag_tables.table.schema import write_table
+
+    out = tmp_path / "w.h5"
+    old = os.umask(0o022)
+    try:
+        with xr.open_dataset(packaged_table(), engine="h5netcdf") as ds:
+            write_table(ds.load(), out)
+    finally:
+        os.umask(old)
+    assert stat.S_IMODE(out.stat().st_mode) == 0o644
+    assert not list(tmp_path.glob("*.partial"))
+    with xr.open_dataset(out, engine="h5netcdf") as ds:
+        assert np.array_equal(ds["lookup_surplus"].values, open_tables()._surplus, equal_nan=True)
+
+
 def test_a_damaged_landed_chunk_is_named(copy, capsys) -> None:
     # the landed side is read chunk by chunk after the checks: a bad chunk there is the
     # same one-line TableError as a bad variable read whole

@@ -105,6 +105,9 @@ def write_table(ds: Any, path: Path) -> None:
     """Write a table atomically: a temporary file in the same folder, then a rename."""
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".partial")
     os.close(fd)
+    umask = os.umask(0)  # mkstemp makes the file private (0600): a table is a data file
+    os.umask(umask)
+    os.chmod(tmp, 0o666 & ~umask)
     try:
         from .grid import Grid
 
