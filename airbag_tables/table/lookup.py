@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, NamedTuple
@@ -69,6 +69,7 @@ from .schema import (
     TableError,
     open_lookup_arrays,
 )
+from .surplus import surplus_shape
 
 if TYPE_CHECKING:  # the inversions import scipy.optimize: loaded on first use
     from .inversion import Candidate, Inversion
@@ -204,8 +205,7 @@ class Tables:
         shape = tuple(status.shape)
         packed = np.empty((*shape, len(LOOKUP_VARS)), dtype=np.float32)
         ok = np.empty(shape, dtype=bool)
-        for k_i, eta_i in np.ndindex(*shape[-2:]):
-            key = (*(slice(None),) * (len(shape) - 2), k_i, eta_i)
+        for key in _k_eta_chunks(len(shape) - 2, *shape[-2:]):
             landed = landed_values(arrays, key)
             landed[np.asarray(status[key]) != Status.LANDED] = np.nan
             packed[key], ok[key], _ = stage(to_smooth(landed))
@@ -221,14 +221,12 @@ class Tables:
         # being built has none: a first axis of length 0
         if "lookup_surplus" in arrays:
             stored = arrays["lookup_surplus"]
-            cs = self.cell_shape
-            expected = (*cs[:3], cs[3] + 1, cs[4] + 1, len(LOOKUP_VARS))
+            expected = surplus_shape(self.cell_shape)
             if tuple(stored.shape) != expected:  # the compiled correction does not check
                 msg = f"lookup_surplus has shape {tuple(stored.shape)}, expected {expected}"
                 raise ValueError(msg)
             surplus = np.empty(expected, dtype=np.float32)
-            for k_i, eta_i in np.ndindex(*surplus.shape[3:5]):
-                key = (*(slice(None),) * 3, k_i, eta_i)
+            for key in _k_eta_chunks(3, *expected[3:5]):
                 surplus[key] = np.asarray(stored[key], dtype=np.float32)
         else:
             surplus = np.full((0, 1, 1, 1, 1, len(LOOKUP_VARS)), np.nan, dtype=np.float32)
@@ -554,6 +552,13 @@ class Tables:
         from . import inversion
 
         return inversion.shortest_bag(self, S, N_max, sigma_max, k, burst_psi, T1_max)
+
+
+def _k_eta_chunks(n_lead: int, n_k: int, n_eta: int) -> Iterator[tuple]:
+    """Index keys of a stored array's (k, eta) chunks, ``n_lead`` whole axes before them
+    (the landed side's and the surplus's chunks in the file)."""
+    for k_i, eta_i in np.ndindex(n_k, n_eta):
+        yield (*(slice(None),) * n_lead, k_i, eta_i)
 
 
 def _solve_flagged(

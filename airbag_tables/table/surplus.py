@@ -63,6 +63,12 @@ SURPLUS_BITS: int = 14
 _K, _ETA = 3, 4
 
 
+def surplus_shape(cell_shape: tuple[int, ...]) -> tuple[int, ...]:
+    """Shape of ``lookup_surplus`` for a landed side of ``cell_shape`` (xi, R, S_line, k,
+    eta cells): the check points along k and eta, the face and each cell's midpoint."""
+    return (*cell_shape[:3], cell_shape[3] + 1, cell_shape[4] + 1, len(LOOKUP_VARS))
+
+
 def check_indices(cells: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, ...]:
     """Where each check point's surplus goes in ``lookup_surplus``.
 
@@ -110,8 +116,7 @@ def surplus_array(
     ndarray of float32, shape (xi_cell, R_cell, S_line_cell, k_cell + 1, eta_cell + 1, 4)
         Surplus in log(N + 1), sigma^2, log(T1), E_res; NaN where not measured.
     """
-    shape = cell_shape
-    out = np.full((*shape[:3], shape[3] + 1, shape[4] + 1, len(LOOKUP_VARS)), np.nan, np.float32)
+    out = np.full(surplus_shape(cell_shape), np.nan, np.float32)
     with np.errstate(invalid="ignore", divide="ignore"):
         s = to_smooth(np.asarray(exact, dtype=np.float64)) - to_smooth(
             np.asarray(table, dtype=np.float64)
