@@ -193,6 +193,8 @@ def test_info_and_history(capsys, tmp_path) -> None:
     assert check["cells"] == grade.size
     assert check["checked"] == int(np.count_nonzero(grade != 254))
     assert check["rough"] == int(np.count_nonzero((grade > 5) & (grade != 254)))
+    first = open_tables().dataset["interpolation_grade"].values
+    assert check["rechecked"] == int(np.count_nonzero((first > 5) & (first <= 250)))
     path = tmp_path / "h.csv"
     assert main(["history", "--Q", "1.38", "--R", "0.179", "--S", "22.2", "--out", str(path)]) == 0
     with path.open() as fh:

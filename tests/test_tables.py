@@ -8,7 +8,7 @@ import shutil
 import numpy as np
 import pytest
 
-from airbag_tables import Source, open_tables, solve, solve_many
+from airbag_tables import Source, Status, open_tables, solve, solve_many
 from airbag_tables.core.limits import LOOKUP_TOLERANCE
 from airbag_tables.table.check import cell_midpoints
 from airbag_tables.table.grid import AXES, DEFAULT_GRID
@@ -95,7 +95,9 @@ def test_lookup_accuracy_against_direct_solves(default_errors) -> None:
     for name in ("N", "sigma", "T1"):
         assert np.percentile(err[name], 99) <= tol[name], name
     solved = err["source"][err["valid"]] == Source.SOLVED
-    assert 0.2 < solved.mean() < 0.5  # README: 39 % of useful bags are solved
+    # README: 23 % of useful bags are solved (34 % when every cell the interpolation
+    # alone is rough in was solved, before the re-check)
+    assert 0.1 < solved.mean() < 0.35
 
 
 def test_interpolated_points_alone_meet_the_tolerance(default_errors) -> None:
@@ -124,30 +126,33 @@ def test_table_only_lookup_accuracy(tables) -> None:
     tol = LOOKUP_TOLERANCE
     src = err["source"][err["valid"]]
     bad = (err["N"] > tol["N"]) | (err["sigma"] > tol["sigma"]) | (err["T1"] > tol["T1"])
-    # (the grade is of the interpolation before the surplus, which mends more of the
-    # points outside rough cells: 89 % of the tail in them, measured, 97 % before it)
+    # (the surplus also mends points outside rough cells, and the re-check grades the
+    # table with it: 89-93 % of the tail in them, measured, 97 % before the surplus)
     assert np.mean(src[bad] == Source.ROUGH) > 0.85
     assert np.mean(src == Source.ROUGH) < 0.6
 
 
 @pytest.fixture(scope="module")
 def plain(tables):
-    """The shipped table without the check points' surplus: its interpolation alone."""
+    """The shipped table without the check points' surplus: its interpolation alone,
+    graded as such."""
     from pathlib import Path
 
     from airbag_tables.table.lookup import Tables
 
-    return Tables.from_dataset(tables.dataset.drop_vars("lookup_surplus"), Path("plain"))
+    ds = tables.dataset
+    plain = ds.drop_vars("lookup_surplus").assign(lookup_grade=ds["interpolation_grade"])
+    return Tables.from_dataset(plain, Path("plain"))
 
 
 def test_cell_grades_are_the_midpoint_errors(tables, plain) -> None:
-    # The stored grade of a cell against independent solves at its check points: its
-    # midpoint, and on the k = 0 and no-patch faces the face's midpoint too (the grade
-    # is the largest error over them), of the interpolation before the surplus (which
-    # makes the table exact there: the next test). Cells picked among those on the
-    # k = 0 face and among the rest.
+    # The stored interpolation grade of a cell against independent solves at its check
+    # points: its midpoint, and on the k = 0 and no-patch faces the face's midpoint too
+    # (the grade is the largest error over them), of the interpolation before the
+    # surplus (which makes the table exact there: the next test). Cells picked among
+    # those on the k = 0 face and among the rest.
     cells, points, _ = cell_midpoints(tables)
-    grade = tables.dataset["lookup_grade"].values
+    grade = tables.dataset["interpolation_grade"].values
     assert grade.shape == tables.cell_shape
     key = np.ravel_multi_index(tuple(cells.T), tables.cell_shape)
     rng = np.random.default_rng(3)
@@ -191,6 +196,79 @@ def test_cell_grades_are_the_midpoint_errors(tables, plain) -> None:
     # cells far from the useful region are not checked, and none is beyond the codes
     assert np.any(grade == GRADE_UNCHECKED)
     assert np.all((grade <= 250) | (grade >= GRADE_UNCHECKED))
+
+
+def _recheck_coordinates(tables, cell: np.ndarray) -> np.ndarray:
+    """The re-check points of ``cell`` in lookup coordinates, worked out here: 1/4 or
+    3/4 of the way along each axis, alternating from one cell to the next, the opposite
+    point, and their projections on the k = 0 and no-patch faces for a cell on them."""
+    nodes = tables.stages.landed[2]
+    first = np.where((cell + np.arange(5)) % 2 == 0, 0.25, 0.75)
+    on = [ax for ax in (3, 4) if len(nodes[ax]) > 1 and nodes[ax][0] == 0.0 and cell[ax] == 0]
+    out = []
+    for t in (first, 1.0 - first):
+        w = np.array(
+            [
+                nd[i] if len(nd) == 1 else nd[i] + t[ax] * (nd[i + 1] - nd[i])
+                for ax, (nd, i) in enumerate(zip(nodes, cell, strict=True))
+            ]
+        )
+        for r in range(len(on) + 1):
+            for faces in itertools.combinations(on, r):
+                wf = w.copy()
+                wf[list(faces)] = 0.0
+                out.append(wf)
+    return np.array(out)
+
+
+def test_rechecked_cells_are_graded_by_the_served_table(tables) -> None:
+    # A cell the interpolation alone is rough in was solved again at two re-check
+    # points; its lookup grade is the error there of the table as a lookup serves it
+    # (the surplus added), against independent solves here. Every other cell keeps
+    # its interpolation grade.
+    from airbag_tables.table.check import bags_at
+    from airbag_tables.table.interpolation import ROUGH_GRADE
+
+    ds = tables.dataset
+    first, grade = ds["interpolation_grade"].values, ds["lookup_grade"].values
+    rechecked = (first > ROUGH_GRADE) & (first <= 250)
+    np.testing.assert_array_equal(grade[~rechecked], first[~rechecked])
+    # the surplus mends a quarter of them (README: 26 %)
+    assert 0.15 < np.mean(grade[rechecked] <= ROUGH_GRADE) < 0.6
+    cells = np.argwhere(rechecked)
+    rng = np.random.default_rng(8)
+    tol = LOOKUP_TOLERANCE
+    graded, on_face = 0, 0
+    for cell in cells[rng.choice(len(cells), 150, replace=False)]:
+        W = _recheck_coordinates(tables, cell)
+        bags = bags_at(tables, W)
+        if not (np.all(np.isfinite(bags["Q"])) and np.all(tables.inside(bags))):
+            continue
+        look = tables.lookup(*(bags[a] for a in AXES), refine=False)
+        sols = [
+            solve(
+                *(float(bags[a][i]) for a in AXES[:3]),
+                k=bags["k"][i],
+                burst_psi=bags["burst_psi"][i],
+            )
+            for i in range(len(W))
+        ]
+        if not (look.valid.all() and all(s.status == Status.LANDED for s in sols)):
+            continue
+        ratio = max(
+            max(
+                abs(look.N[i] / s.N - 1) / tol["N"],
+                abs(look.sigma[i] - s.sigma) / tol["sigma"],
+                abs(look.T1[i] - s.T1) / tol["T1"],
+            )
+            for i, s in enumerate(sols)
+        )
+        g = grade[tuple(cell)]
+        assert abs(g - np.ceil(GRADE_SCALE * ratio)) <= 1, (cell, g, ratio)
+        graded += 1
+        on_face += len(W) > 2
+    assert graded > 100
+    assert on_face > 20
 
 
 def _complete_cells(surplus: np.ndarray, cells: np.ndarray) -> np.ndarray:

@@ -412,7 +412,8 @@ def run_info(args: argparse.Namespace) -> ExitCode:
     tol = c["tolerance"]
     print(
         f"  lookup check: {c['checked']} of {c['cells']} lookup cells checked at their "
-        f"midpoints, {c['rough']} rough (solved directly by a lookup); tolerance "
+        f"midpoints, {c['rechecked']} again with the surplus, {c['rough']} rough (solved "
+        f"directly by a lookup); tolerance "
         f"N {100 * tol['N']:g} %, sigma {tol['sigma']:g}, T1 {tol['T1']:g}"
     )
     return ExitCode.OK

@@ -34,8 +34,16 @@ _GLOSSARY: dict[str, tuple[str, str]] = {
     "status_landed": ("1", "outcome on the landed side of the bounce line (-1: no landing)"),
     "lookup_grade": (
         "1",
-        "lookup error at the landed-side cell's midpoint over the tolerance, times 10 "
-        "(254: not checked, outside the chart range; 255: the lookup fails there)",
+        "lookup error in the landed-side cell over the tolerance, times 10: at its "
+        "re-check points, the surplus added, where interpolation_grade is above 5, and "
+        "interpolation_grade elsewhere (254: not checked, outside the chart range; "
+        "255: the lookup fails there)",
+    ),
+    "interpolation_grade": (
+        "1",
+        "interpolation error at the landed-side cell's midpoint (and k = 0 / no-patch "
+        "face points) over the tolerance, times 10, before the surplus (254: not "
+        "checked; 255: the lookup fails there)",
     ),
     "lookup_surplus": (
         "1",

@@ -45,7 +45,7 @@ from .compute import (
 from .fingerprint import fingerprint
 from .grid import DEFAULT_GRID, Grid
 from .location import default_output
-from .schema import GRADE_UNCHECKED, read_attrs, write_table
+from .schema import GRADE_MAX, GRADE_UNCHECKED, read_attrs, write_table
 from .warmup import warm_kernels
 
 #: joblib backends a build runs on.
@@ -70,6 +70,7 @@ class BuildSummary:
     up_to_date: bool = False
     peak_memory_mb: float = field(default=0.0)
     checked_cells: int = 0
+    rechecked_cells: int = 0
     rough_cells: int = 0
 
     def report(self) -> str:
@@ -86,7 +87,8 @@ class BuildSummary:
             f"memory     {self.peak_memory_mb:.0f} MB peak (this process)",
             "status     " + ", ".join(f"{k} {v}" for k, v in self.status_counts.items()),
             f"checked    {self.checked_cells} lookup cells at their midpoints (and k = 0, "
-            f"no-patch faces), {self.rough_cells} rough (solved directly by a lookup)",
+            f"no-patch faces), {self.rechecked_cells} again with the surplus, "
+            f"{self.rough_cells} rough (solved directly by a lookup)",
         ]
         return "\n".join(lines)
 
@@ -436,8 +438,8 @@ def _solve_blocks(
     def start_check() -> None:
         check = CellCheck(lookup_side(grid, done["lines"], thresholds))
         state["check"] = check
-        ready.extend(range(len(check.chunks)))
-        bar.total += check.size
+        ready.extend(check.pending())
+        bar.total = base_total + check.size
         bar.refresh()
 
     def tasks(blocks: list[tuple[str, int]]) -> Iterator[Any]:
@@ -449,8 +451,9 @@ def _solve_blocks(
             yield state["check"].task(ready.popleft())
 
     solved_now = 0
+    base_total = grid.size + grid.n_lines * len(grid.xi)
     bar = tqdm(
-        total=grid.size + grid.n_lines * len(grid.xi),
+        total=base_total,
         initial=sum(_cells_of(kind, a) for kind in done for a in done[kind].values()),
         unit="cell",
         unit_scale=True,
@@ -459,10 +462,12 @@ def _solve_blocks(
         smoothing=0.05,
     )
     with bar, parallel_config(**config):
-        # two passes: the blocks (and the check's chunks as soon as it is planned), then
-        # the chunks that were planned too late to go out with them (or all of them,
-        # when every line block was resumed from a checkpoint)
-        for blocks in (todo, []):
+        # passes: the blocks (and the check's chunks as soon as they are planned), then
+        # the chunks that were planned too late to go out with them (the re-check's,
+        # planned once the midpoints are in; or all of them, when every line block was
+        # resumed from a checkpoint), until none is left
+        blocks = todo
+        while True:
             if state["check"] is None and len(done["lines"]) == n_lines:
                 start_check()
             runner = Parallel(
@@ -473,9 +478,12 @@ def _solve_blocks(
             for result in runner(tasks(blocks)):
                 checkpoints.folder()  # the blocks that waited, once the fingerprint is in
                 if len(result) == 2:  # a chunk of the cell check
-                    bar.update(state["check"].record(*result))
-                    if state["check"].complete:
-                        state["checked"] = state["check"].results()
+                    check = state["check"]
+                    bar.update(check.record(*result))
+                    ready.extend(check.pending())  # the re-check, after the midpoints
+                    bar.total = base_total + check.size
+                    if check.complete:
+                        state["checked"] = check.results()
                     continue
                 kind, block, arrays = result
                 checkpoints.save(kind, block, arrays)
@@ -484,6 +492,9 @@ def _solve_blocks(
                 solved_now += _cells_of(kind, arrays)
                 if kind == "lines" and len(done["lines"]) == n_lines:
                     start_check()
+            blocks = []
+            if not ready:
+                break
     return solved_now, state["checked"]
 
 
@@ -493,7 +504,7 @@ def _summary(
     from .interpolation import is_rough
 
     status = ds["status"].values
-    grade = ds["lookup_grade"].values
+    grade, plain = ds["lookup_grade"].values, ds["interpolation_grade"].values
     return BuildSummary(
         out,
         grid.size + grid.n_lines * len(grid.xi),
@@ -504,5 +515,6 @@ def _summary(
         resumed_blocks=resumed,
         peak_memory_mb=_peak_memory_mb(),
         checked_cells=int(np.count_nonzero(grade != GRADE_UNCHECKED)),
+        rechecked_cells=int(np.count_nonzero(is_rough(plain) & (plain <= GRADE_MAX))),
         rough_cells=int(np.count_nonzero(is_rough(grade))),
     )

@@ -4,17 +4,25 @@ Every landed-side cell that a data chart draws (a corner with N in
 :data:`airbag_tables.core.limits.CHART_N_RANGE` widened by :data:`CHECK_MARGIN_N`; the
 study's useful region lies inside) is solved directly at its midpoint, in the lookup's
 own coordinates, where interpolation error peaks (a cell on the k = 0 or no-patch face
-also at that face's midpoint); its ``lookup_grade`` is the lookup's largest error there
-over the tolerance (:data:`airbag_tables.core.limits.LOOKUP_TOLERANCE`),
-times ``GRADE_SCALE``. A lookup solves the points of cells graded rough
-(:func:`.interpolation.rough_grade`). The same solves give ``lookup_surplus``, the
-interpolation's error at each check point, which the lookup adds back inside the cell
-(:mod:`.surplus`); the grade is of the interpolation before it.
+also at that face's midpoint). Its ``interpolation_grade`` is the interpolation's
+largest error there over the tolerance
+(:data:`airbag_tables.core.limits.LOOKUP_TOLERANCE`), times ``GRADE_SCALE``. The same
+solves give ``lookup_surplus``, the interpolation's error at each of those points,
+which the lookup adds back inside the cell (:mod:`.surplus`), so that the table is
+exact there and they cannot grade it any more.
+
+A cell graded rough by its midpoint (:func:`.interpolation.rough_grade`) is then solved
+again at two re-check points (:func:`recheck_points`) and graded by the error of the
+table as a lookup serves it, the surplus added: that is its ``lookup_grade``, and a
+lookup solves the points of the cells still rough. Every other cell's ``lookup_grade``
+is its ``interpolation_grade``. The inversion's plane, which reads the table without
+the surplus, goes by ``interpolation_grade``.
 """
 
 from __future__ import annotations
 
 import itertools
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -24,9 +32,9 @@ from ..core.limits import CHART_N_RANGE, LOOKUP_TOLERANCE
 from ..solver import Status, solve_many
 from .coords import LOOKUP_VARS, burst_cap, burst_of, from_smooth, log_q_of
 from .grid import AXES
-from .interpolation import Source, _stage_parallel
+from .interpolation import Source, _stage_parallel, is_rough
 from .lookup import Tables
-from .schema import GRADE_FAILED, GRADE_SCALE, GRADE_UNCHECKED
+from .schema import GRADE_FAILED, GRADE_MAX, GRADE_SCALE, GRADE_UNCHECKED, SURPLUS_DIMS
 from .surplus import surplus_array
 
 #: Cells are checked where a corner's N lies in the chart range widened by this [g] on
@@ -72,8 +80,7 @@ def cell_midpoints(tables: Tables) -> tuple[np.ndarray, dict[str, np.ndarray], n
         Whether each point lies on its cell's first-node face along k and along eta
         (both: their edge; neither: the cell's midpoint).
     """
-    st = tables.stages
-    values, _, nodes = st.landed
+    values, _, nodes = tables.stages.landed
     N = from_smooth(values)[..., 0]
     near = (N >= CHART_N_RANGE[0] - CHECK_MARGIN_N) & (N <= CHART_N_RANGE[1] + CHECK_MARGIN_N)
     for ax in range(5):  # a cell is near when one of its corners is
@@ -83,12 +90,65 @@ def cell_midpoints(tables: Tables) -> tuple[np.ndarray, dict[str, np.ndarray], n
                 near.take(range(1, near.shape[ax]), axis=ax),
             )
     cells = np.argwhere(near)
-    W = np.empty((len(cells), 5))
+    return _with_faces(tables, cells, _in_cells(nodes, cells, np.full(cells.shape, 0.5)))
+
+
+#: Where in its cell each of a rough cell's two re-check points lies along each axis
+#: (the fraction of the way from the cell's first node, in the lookup's coordinates):
+#: 1/4 or 3/4, alternating from one cell to the next along every axis, and the second
+#: point opposite the first (1 - t), so that each re-checked cell is sampled in two
+#: opposite quadrants. The surplus makes the table exact at the midpoints and the nodes:
+#: these points lie half-way between. Measured on the default table (2,000 random bags
+#: each): the cells graded rough by the interpolation re-graded at one such point let
+#: the default lookup's T1 error reach 0.011 at p99 in the useful region (tolerance
+#: 0.01); at two, 0.0069, with 21 % of useful bags solved instead of 30 %.
+RECHECK_FRACTIONS: tuple[float, float] = (0.25, 0.75)
+
+
+def recheck_points(
+    tables: Tables, cells: np.ndarray
+) -> tuple[np.ndarray, dict[str, np.ndarray], np.ndarray]:
+    """The re-check points of landed-side cells ``cells`` (:data:`RECHECK_FRACTIONS`),
+    with their projections on the k = 0 and no-patch faces for a cell on those faces
+    (as :func:`cell_midpoints` checks its midpoint there).
+
+    Parameters
+    ----------
+    tables : Tables
+        The table being checked.
+    cells : ndarray of int64, shape (c, 5)
+        Cell indices along (xi, R, S, k, eta).
+
+    Returns
+    -------
+    cells, points, faces
+        As :func:`cell_midpoints` returns them, for these points.
+    """
+    nodes = tables.stages.landed[2]
+    lo, hi = RECHECK_FRACTIONS
+    first = np.where((cells + np.arange(5)) % 2 == 0, lo, hi)
+    both = np.concatenate([cells, cells])
+    t = np.concatenate([first, 1.0 - first])
+    return _with_faces(tables, both, _in_cells(nodes, both, t))
+
+
+def _in_cells(nodes: tuple[np.ndarray, ...], cells: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """Lookup coordinates of the points at fractions ``t`` (m, 5) of cells ``cells``."""
+    W = np.empty(cells.shape)
     for ax in range(5):
         nd = nodes[ax]
         i = cells[:, ax]
-        W[:, ax] = nd[i] if len(nd) == 1 else 0.5 * (nd[i] + nd[i + 1])
-    # the cells on the planes where lookups sit on a node, at their face's midpoint too
+        W[:, ax] = nd[i] if len(nd) == 1 else (1.0 - t[:, ax]) * nd[i] + t[:, ax] * nd[i + 1]
+    return W
+
+
+def _with_faces(
+    tables: Tables, cells: np.ndarray, W: np.ndarray
+) -> tuple[np.ndarray, dict[str, np.ndarray], np.ndarray]:
+    """Points ``W`` of cells ``cells``, and for the cells on the planes where lookups sit
+    on a node (:data:`FACE_AXES`) the same points on that face (and on their edge),
+    mapped to bags (:func:`bags_at`); the face flags as :func:`cell_midpoints`'s."""
+    nodes = tables.stages.landed[2]
     cells_all, W_all = [cells], [W]
     flags_all = [np.zeros((len(cells), len(FACE_AXES)), dtype=bool)]
     on_face = [ax for ax in FACE_AXES if len(nodes[ax]) > 1 and nodes[ax][0] == 0.0]
@@ -152,8 +212,8 @@ def grade_cells(
     faces: np.ndarray,
     solved: dict[str, np.ndarray],
 ) -> dict[str, np.ndarray]:
-    """``lookup_grade`` of every landed-side cell from direct solves at its check
-    points (the largest of a cell's points), and ``lookup_surplus``, the
+    """``interpolation_grade`` of every landed-side cell from direct solves at its
+    check points (the largest of a cell's points), and ``lookup_surplus``, the
     interpolation's error at each of them (:mod:`.surplus`).
 
     Both are of the interpolation alone: ``tables`` has no surplus yet (the surplus
@@ -172,14 +232,58 @@ def grade_cells(
     Returns
     -------
     dict of str to ndarray
-        ``lookup_grade``, uint8 of shape ``tables.cell_shape``: ``ceil(GRADE_SCALE *
-        max(err_N / tol_N, err_sigma / tol_sigma, err_T1 / tol_T1))`` (at most 250),
-        ``GRADE_UNCHECKED`` away from the chart's range, ``GRADE_FAILED`` where the
-        lookup fails at the midpoint; ``lookup_surplus``, as
+        ``interpolation_grade``, uint8 of shape ``tables.cell_shape``: ``ceil(GRADE_SCALE
+        * max(err_N / tol_N, err_sigma / tol_sigma, err_T1 / tol_T1))`` (at most
+        ``GRADE_MAX``), ``GRADE_UNCHECKED`` away from the chart's range, ``GRADE_FAILED``
+        where the lookup fails at the midpoint; ``lookup_surplus``, as
         :func:`.surplus.surplus_array` returns it.
     """
+    g, idx, both, look = _point_grades(tables, points, faces, solved)
     grade = np.full(tables.cell_shape, GRADE_UNCHECKED, dtype=np.uint8)
-    g = np.full(len(cells), GRADE_FAILED, dtype=np.uint8)
+    _cell_max(grade, cells, g)
+    exact = np.stack([np.asarray(solved[v])[idx][both] for v in LOOKUP_VARS], axis=-1)
+    table = np.stack([getattr(look, v)[both] for v in LOOKUP_VARS], axis=-1)
+    surplus = surplus_array(tables.cell_shape, cells, faces, idx[both], exact, table)
+    return {"interpolation_grade": grade, "lookup_surplus": surplus}
+
+
+def regrade_cells(
+    served: Tables,
+    interpolation_grade: np.ndarray,
+    cells: np.ndarray,
+    points: dict[str, np.ndarray],
+    faces: np.ndarray,
+    solved: dict[str, np.ndarray],
+) -> np.ndarray:
+    """``lookup_grade``: ``interpolation_grade`` with the re-checked cells graded by the
+    table as a lookup serves it at their re-check points (the largest of a cell's).
+
+    Parameters
+    ----------
+    served : Tables
+        The table with its ``lookup_surplus``.
+    interpolation_grade : ndarray of uint8
+        As :func:`grade_cells` returns it.
+    cells, points, faces : ndarray, dict, ndarray
+        The re-check points (:func:`recheck_points`).
+    solved : dict of str to ndarray
+        Direct solves there, as for :func:`grade_cells`.
+
+    Returns
+    -------
+    ndarray of uint8, shape ``served.cell_shape``
+    """
+    grade = np.array(interpolation_grade, dtype=np.uint8)
+    _cell_max(grade, cells, _point_grades(served, points, faces, solved)[0])
+    return grade
+
+
+def _point_grades(
+    tables: Tables, points: dict[str, np.ndarray], faces: np.ndarray, solved: dict[str, np.ndarray]
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, Any]:
+    """The grade of each check point (``GRADE_FAILED`` where the lookup fails there), the
+    points looked up, which of those both land in one stroke, and the lookups."""
+    g = np.full(len(faces), GRADE_FAILED, dtype=np.uint8)
     with np.errstate(invalid="ignore"):
         arrays = {a: np.asarray(points[a], dtype=np.float64) for a in AXES}
         inside = np.isfinite(arrays["Q"]) & tables.inside(arrays)
@@ -197,19 +301,20 @@ def grade_cells(
         )
     both = look.valid & one_stroke & np.isfinite(ratio)
     g_idx = np.full(idx.size, GRADE_FAILED, dtype=np.uint8)
-    g_idx[both] = np.minimum(np.ceil(GRADE_SCALE * ratio[both]), 250).astype(np.uint8)
+    g_idx[both] = np.minimum(np.ceil(GRADE_SCALE * ratio[both]), GRADE_MAX).astype(np.uint8)
     g_idx[~look.valid & ~one_stroke] = 0  # both say: no one-stroke landing here
     g[idx] = g_idx
     # a face point outside the table (no bounce line there, or Q beyond its range) is
     # where no lookup lands: it does not count (a midpoint's, as before, fails the cell)
     g[faces.any(axis=1) & ~inside] = 0
+    return g, idx, both, look
+
+
+def _cell_max(grade: np.ndarray, cells: np.ndarray, g: np.ndarray) -> None:
+    """Set the grade of cells ``cells`` to the largest of their points' ``g``."""
     at = tuple(cells.T)
     grade[at] = 0
     np.maximum.at(grade, at, g)
-    exact = np.stack([np.asarray(solved[v])[idx][both] for v in LOOKUP_VARS], axis=-1)
-    table = np.stack([getattr(look, v)[both] for v in LOOKUP_VARS], axis=-1)
-    surplus = surplus_array(tables.cell_shape, cells, faces, idx[both], exact, table)
-    return {"lookup_grade": grade, "lookup_surplus": surplus}
 
 
 def _solve_points(chunk: int, points: dict[str, np.ndarray]) -> tuple[int, dict[str, np.ndarray]]:
@@ -217,76 +322,141 @@ def _solve_points(chunk: int, points: dict[str, np.ndarray]) -> tuple[int, dict[
     return chunk, {**{v: getattr(sol, v) for v in LOOKUP_VARS}, "status": sol.status}
 
 
+@dataclass
+class _Points:
+    """One round of the check's points and their solves."""
+
+    cells: np.ndarray
+    points: dict[str, np.ndarray]
+    faces: np.ndarray
+    solved: dict[str, np.ndarray] = field(init=False)
+
+    def __post_init__(self) -> None:  # nothing solved yet: NaN, status -1
+        self.solved = {name: np.full(len(self.cells), np.nan) for name in LOOKUP_VARS}
+        self.solved["status"] = np.full(len(self.cells), -1, dtype=np.int8)
+
+    def as_args(self) -> tuple[np.ndarray, dict, np.ndarray, dict]:
+        """``cells, points, faces, solved``, as the grading functions take them."""
+        return self.cells, self.points, self.faces, self.solved
+
+
 class CellCheck:
     """The cell check of one table, in pieces that a scheduler can run in any order.
 
     Only the lookup side of the table is read (:data:`.schema.LOOKUP_LAYOUT` without
-    ``lookup_grade`` and ``lookup_surplus``: the burst threshold, the bounce line and the
-    landed side), so the build starts the check as soon as those are solved, while grid
-    cells are still being solved. The midpoints are solved in chunks of
-    :data:`CHECK_POINTS` (:meth:`task`, :meth:`record`); :meth:`results` grades the
-    cells and gives their surplus once every chunk is in.
+    the check's own variables: the burst threshold, the bounce line and the landed
+    side), so the build starts the check as soon as those are solved, while grid cells
+    are still being solved. The points are solved in chunks of :data:`CHECK_POINTS`
+    (:meth:`pending`, :meth:`task`, :meth:`record`), in two rounds: the midpoints
+    (:func:`cell_midpoints`), then, once they are all in, the re-check points of the
+    cells they grade rough (:func:`recheck_points`), whose chunks :meth:`pending` gives
+    from then on. :meth:`results` gives the grades and the surplus once every chunk is in.
 
     Parameters
     ----------
     ds : xarray.Dataset
-        The table's lookup side (or the whole table), without ``lookup_grade`` and
-        ``lookup_surplus``.
+        The table's lookup side (or the whole table), without ``lookup_grade``,
+        ``interpolation_grade`` and ``lookup_surplus``.
     """
 
     def __init__(self, ds: Any) -> None:
-        self.tables = Tables.from_dataset(ds, Path("table being built"))
-        self.cells, self.points, self.faces = cell_midpoints(self.tables)
-        todo = np.flatnonzero(np.isfinite(self.points["Q"]) & np.isfinite(self.points["burst_psi"]))
-        self.size = int(todo.size)
-        self.chunks = np.array_split(todo, max(1, -(-todo.size // CHECK_POINTS)))
-        self.solved = {name: np.full(len(self.cells), np.nan) for name in LOOKUP_VARS}
-        self.solved["status"] = np.full(len(self.cells), -1, dtype=np.int8)
-        self._missing = set(range(len(self.chunks)))
+        self._ds = ds
+        self.tables = Tables.from_dataset(ds, _BEING_BUILT)
+        self._rounds = [_Points(*cell_midpoints(self.tables))]
+        self.chunks: list[tuple[int, np.ndarray]] = []  # (round, points)
+        self.size = 0  # points planned so far
+        self._missing: set[int] = set()
+        self._handed = 0
+        self._first: dict[str, np.ndarray] = {}
+        self._served: Tables | None = None
+        self._plan()
+
+    def _plan(self) -> None:
+        """Chunks for the newest round's points that a lookup reaches; re-check at once
+        when the midpoints have none."""
+        rnd = len(self._rounds) - 1
+        p = self._rounds[rnd].points
+        todo = np.flatnonzero(np.isfinite(p["Q"]) & np.isfinite(p["burst_psi"]))
+        if todo.size:
+            for c in np.array_split(todo, -(-todo.size // CHECK_POINTS)):
+                self._missing.add(len(self.chunks))
+                self.chunks.append((rnd, c))
+        self.size += int(todo.size)
+        if not self._missing and rnd == 0:
+            self._recheck()
+
+    def _recheck(self) -> None:
+        """Grade the midpoints, and plan the re-check of the cells they grade rough (a
+        cell that fails at its midpoint stays failed)."""
+        self._first = grade_cells(self.tables, *self._rounds[0].as_args())
+        grade = self._first["interpolation_grade"]
+        surplus = (SURPLUS_DIMS, self._first["lookup_surplus"])
+        self._served = Tables.from_dataset(self._ds.assign(lookup_surplus=surplus), _BEING_BUILT)
+        cells = np.argwhere(is_rough(grade) & (grade <= GRADE_MAX))
+        self._rounds.append(_Points(*recheck_points(self.tables, cells)))
+        self._plan()
+
+    def pending(self) -> list[int]:
+        """The chunks planned since the last call (all of them at the first)."""
+        new = list(range(self._handed, len(self.chunks)))
+        self._handed = len(self.chunks)
+        return new
 
     def task(self, chunk: int) -> tuple[Any, tuple, dict]:
-        """The joblib task (``delayed``) that solves the midpoints of chunk ``chunk``."""
+        """The joblib task (``delayed``) that solves the points of chunk ``chunk``."""
         from joblib import delayed
 
-        c = self.chunks[chunk]
-        return delayed(_solve_points)(chunk, {a: self.points[a][c] for a in AXES})
+        rnd, c = self.chunks[chunk]
+        return delayed(_solve_points)(chunk, {a: self._rounds[rnd].points[a][c] for a in AXES})
 
     def record(self, chunk: int, solved: dict[str, np.ndarray]) -> int:
-        """Keep the solves of chunk ``chunk``; return its number of midpoints."""
+        """Keep the solves of chunk ``chunk`` (after the last midpoint's, the re-check's
+        chunks are planned: :meth:`pending`); return its number of points."""
+        rnd, c = self.chunks[chunk]
         for name, v in solved.items():
-            self.solved[name][self.chunks[chunk]] = v
+            self._rounds[rnd].solved[name][c] = v
         self._missing.discard(chunk)
-        return int(self.chunks[chunk].size)
+        if not self._missing and len(self._rounds) == 1:
+            self._recheck()
+        return int(c.size)
 
     @property
     def complete(self) -> bool:
-        """Every chunk solved."""
-        return not self._missing
+        """Every chunk of both rounds solved."""
+        return len(self._rounds) == 2 and not self._missing
 
     def results(self) -> dict[str, np.ndarray]:
-        """``lookup_grade`` and ``lookup_surplus`` (:func:`grade_cells`)."""
-        return grade_cells(self.tables, self.cells, self.points, self.faces, self.solved)
+        """``lookup_grade`` (:func:`regrade_cells`), ``interpolation_grade`` and
+        ``lookup_surplus`` (:func:`grade_cells`)."""
+        if not self.complete or self._served is None:
+            msg = "the cell check is not complete: record every chunk first"
+            raise RuntimeError(msg)
+        first = self._first["interpolation_grade"]
+        grade = regrade_cells(self._served, first, *self._rounds[1].as_args())
+        return {"lookup_grade": grade, **self._first}
 
 
 def check_cells(ds: Any, *, progress: bool = True) -> dict[str, np.ndarray]:
     """Check the lookup in every landed-side cell a data chart draws.
 
-    Solves each cell's check points (:func:`cell_midpoints`) directly, in parallel
-    under the joblib configuration in force, and grades the cell by the lookup's
-    largest error there (:func:`grade_cells`). The build runs the same
-    :class:`CellCheck` alongside the solving of the grid cells.
+    Solves each cell's check points (:func:`cell_midpoints`), and the re-check points
+    of the cells they grade rough (:func:`recheck_points`), directly, in parallel under
+    the joblib configuration in force, and grades the cells (:func:`grade_cells`,
+    :func:`regrade_cells`). The build runs the same :class:`CellCheck` alongside the
+    solving of the grid cells.
 
     Parameters
     ----------
     ds : xarray.Dataset
-        The table, without ``lookup_grade`` and ``lookup_surplus``.
+        The table, without the check's variables.
     progress : bool, optional
         Show a progress bar.
 
     Returns
     -------
     dict of str to ndarray
-        ``lookup_grade`` and ``lookup_surplus`` (:func:`grade_cells`).
+        ``lookup_grade``, ``interpolation_grade`` and ``lookup_surplus``
+        (:meth:`CellCheck.results`).
     """
     from joblib import Parallel
     from tqdm.auto import tqdm
@@ -297,10 +467,16 @@ def check_cells(ds: Any, *, progress: bool = True) -> dict[str, np.ndarray]:
         total=check.size, unit="point", unit_scale=True, desc="checking", disable=not progress
     )
     with bar:
-        for i, res in runner(check.task(i) for i in range(len(check.chunks))):
-            bar.update(check.record(i, res))
+        while todo := check.pending():
+            for i, res in runner(check.task(i) for i in todo):
+                bar.update(check.record(i, res))
+                bar.total = check.size
     return check.results()
 
 
-#: Midpoints per joblib task of the cell check.
+#: A name for messages about the table being checked.
+_BEING_BUILT = Path("table being built")
+
+
+#: Points per joblib task of the cell check.
 CHECK_POINTS: int = 16384

@@ -244,7 +244,8 @@ def assemble(
 
 
 def with_check(ds: Any, grid: Grid, checked: dict[str, np.ndarray]) -> Any:
-    """``ds`` with the cell check's variables, ``lookup_grade`` and ``lookup_surplus``.
+    """``ds`` with the cell check's variables, ``lookup_grade``, ``interpolation_grade``
+    and ``lookup_surplus``.
 
     Parameters
     ----------
@@ -259,7 +260,8 @@ def with_check(ds: Any, grid: Grid, checked: dict[str, np.ndarray]) -> Any:
     -------
     xarray.Dataset
     """
-    ds["lookup_grade"] = (CELL_DIMS, checked["lookup_grade"], variable_attrs("lookup_grade"))
+    for name in ("lookup_grade", "interpolation_grade"):
+        ds[name] = (CELL_DIMS, checked[name], variable_attrs(name))
     # the check points' k and eta: the first node's face, then each cell's middle (the
     # middle in log k on a log-scaled k axis, the lookup's coordinate)
     k_nodes, eta_nodes = grid.axis("k").array, np.asarray(grid.eta)

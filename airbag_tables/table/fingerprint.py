@@ -121,6 +121,7 @@ def probe_values() -> dict[str, np.ndarray]:
     # (cubic and 2-point stencils), without the check points' surplus
     unchecked = ds.assign(
         lookup_grade=xr.full_like(ds["lookup_grade"], GRADE_UNCHECKED),
+        interpolation_grade=xr.full_like(ds["interpolation_grade"], GRADE_UNCHECKED),
         lookup_surplus=xr.full_like(ds["lookup_surplus"], np.nan),
     )
     kinds = (

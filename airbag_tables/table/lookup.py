@@ -64,6 +64,7 @@ from .interpolation import (
 from .location import default_table
 from .per_line import mixed_blocks, xi_stencils
 from .schema import (
+    GRADE_MAX,
     GRADE_UNCHECKED,
     LOOKUP_LAYOUT,
     TableError,
@@ -211,11 +212,13 @@ class Tables:
             packed[key], ok[key], _ = stage(to_smooth(landed))
         self._land = (packed, ok, (xi_nodes, R_nodes, S_nodes, k_nodes, eta_nodes))
         # the checked error of every landed-side cell (a table being built has none yet)
-        if "lookup_grade" in arrays:
-            grade = np.asarray(arrays["lookup_grade"], dtype=np.uint8)
-        else:
-            grade = np.full(self.cell_shape, GRADE_UNCHECKED, dtype=np.uint8)
-        self._grade = np.ascontiguousarray(grade)
+        # the inversion's plane, read without the surplus, by the interpolation's own
+        self._grade, self._plain_grade = (
+            np.ascontiguousarray(arrays[name], dtype=np.uint8)
+            if name in arrays
+            else np.full(self.cell_shape, GRADE_UNCHECKED, dtype=np.uint8)
+            for name in ("lookup_grade", "interpolation_grade")
+        )
         # the interpolation's error at the check points, added back inside each cell
         # (.surplus); read one (k, eta) check point at a time, the file's chunk. A table
         # being built has none: a first axis of length 0
@@ -244,9 +247,10 @@ class Tables:
         Parameters
         ----------
         dataset : xarray.Dataset
-            With the variables of :data:`.schema.LOOKUP_LAYOUT` (``lookup_grade`` and
-            ``lookup_surplus`` may be missing: every cell is then unchecked) and the
-            table's attributes.
+            With the variables of :data:`.schema.LOOKUP_LAYOUT` (the cell check's,
+            ``lookup_grade``, ``interpolation_grade`` and ``lookup_surplus``, may be
+            missing: every cell is then unchecked, and not corrected) and the table's
+            attributes.
         path : Path
             A name for messages.
 
@@ -275,13 +279,18 @@ class Tables:
         -------
         dict
             ``checked``: landed-side cells checked at their midpoints (and faces);
-            ``rough``: those a lookup solves directly (graded above half the tolerance);
+            ``rechecked``: those the interpolation alone is rough in (graded above half
+            the tolerance), checked again with the surplus added; ``rough``: those a
+            lookup solves directly (still graded above half the tolerance);
             ``cells``: all landed-side cells; ``tolerance``: the lookup tolerance (N
             relative, sigma and T1 absolute) [-].
         """
         return {
             "cells": int(self._grade.size),
             "checked": int(np.count_nonzero(self._grade != GRADE_UNCHECKED)),
+            "rechecked": int(
+                np.count_nonzero(is_rough(self._plain_grade) & (self._plain_grade <= GRADE_MAX))
+            ),
             "rough": int(np.count_nonzero(is_rough(self._grade))),
             "tolerance": dict(LOOKUP_TOLERANCE),
         }
@@ -456,13 +465,15 @@ class Tables:
         log_qb = np.empty(n) if log_qb is None else log_qb
         span = self._log_q_span
         rest = (self._b_max, span, self._log_sk, self._k_map, span_given, U, out, source, log_qb)
+        # the plane reads the interpolation alone (no surplus), graded as such
+        grade = self._plain_grade if span_given else self._grade
         if parallel and n >= 2 * _CHUNK:
             flat = [x for v, ok, nodes in (self._bt, self._qb, self._land) for x in (v, ok, *nodes)]
             _pipeline_parallel(
-                *flat, self._grade, self._surplus, *self._lines, skip_rough, per_line, *rest
+                *flat, grade, self._surplus, *self._lines, skip_rough, per_line, *rest
             )
         else:
-            stages = (self._bt, self._qb, self._land, self._grade, self._surplus, self._lines)
+            stages = (self._bt, self._qb, self._land, grade, self._surplus, self._lines)
             _pipeline_range(*stages, skip_rough, per_line, *rest, 0, n)
         return out, source
 

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 #: Version of the table layout; bump when variables, dimensions or meanings change.
-SCHEMA_VERSION: int = 4
+SCHEMA_VERSION: int = 5
 
 #: Dimensions of the grid cubes.
 GRID_DIMS: tuple[str, ...] = ("Q", "R", "S", "k", "burst_psi")
@@ -28,7 +28,8 @@ GRID_DIMS: tuple[str, ...] = ("Q", "R", "S", "k", "burst_psi")
 LINE_DIMS: tuple[str, ...] = ("R", "S_line", "k", "eta")
 #: Dimensions of the landed-side lookup table.
 LANDED_DIMS: tuple[str, ...] = ("xi", *LINE_DIMS)
-#: Dimensions of ``lookup_grade``: the cells between the lookup table's nodes.
+#: Dimensions of ``lookup_grade`` and ``interpolation_grade``: the cells between the
+#: lookup table's nodes.
 CELL_DIMS: tuple[str, ...] = tuple(f"{d}_cell" for d in LANDED_DIMS)
 #: Dimensions of ``lookup_surplus``, the interpolation's error at the cell check's
 #: points (:mod:`.surplus`): the cells along xi, R and S_line; along k and eta the
@@ -49,6 +50,7 @@ LOOKUP_LAYOUT: dict[str, tuple[str, ...]] = {
     "residual_energy_landed": LANDED_DIMS,
     "status_landed": LANDED_DIMS,
     "lookup_grade": CELL_DIMS,
+    "interpolation_grade": CELL_DIMS,
     "lookup_surplus": SURPLUS_DIMS,
 }
 #: Global attributes a table must have.
@@ -93,6 +95,7 @@ def encoding(grid: Any) -> dict[str, dict[str, Any]]:
     for name in LANDED_CHUNKED:
         enc[name] = {**gz, "chunksizes": (len(grid.xi), r, s_line, 1, 1)}
     enc["lookup_grade"] = {**gz}
+    enc["interpolation_grade"] = {**gz}
     sizes = dimension_sizes(grid)
     enc["lookup_surplus"] = {
         **gz,
@@ -126,13 +129,18 @@ class TableError(Exception):
     """A table file that is missing, damaged, foreign, incomplete or of another schema."""
 
 
-#: ``lookup_grade`` of a landed-side cell: the lookup error at its midpoint over the
-#: tolerance (:data:`.limits.LOOKUP_TOLERANCE`), times ``GRADE_SCALE``, rounded up and
-#: at most 250; or one of the two codes below.
+#: The grades of a landed-side cell (:mod:`.check`): ``interpolation_grade``, the
+#: interpolation's largest error at the cell's check points over the tolerance
+#: (:data:`.limits.LOOKUP_TOLERANCE`), times ``GRADE_SCALE``, rounded up and at most
+#: ``GRADE_MAX``, or one of the two codes below; ``lookup_grade``, the same of the table
+#: as a lookup serves it (its surplus added) at the re-check points of a cell whose
+#: ``interpolation_grade`` is rough, and its ``interpolation_grade`` elsewhere.
 GRADE_SCALE: int = 10
+#: The largest grade of a measured error (``GRADE_MAX / GRADE_SCALE`` tolerances).
+GRADE_MAX: int = 250
 #: Grade of a cell outside the chart range (:mod:`.check`), not checked.
 GRADE_UNCHECKED: int = 254
-#: Grade of a cell where the lookup fails at the midpoint (no value, or a value where
+#: Grade of a cell where the lookup fails at a check point (no value, or a value where
 #: the load does not land in one stroke).
 GRADE_FAILED: int = 255
 

@@ -119,10 +119,13 @@ def compile_lookup() -> float:
     grid = _probe_grid()
     cells, lines, thresholds = synthetic_blocks(grid)
     check = CellCheck(lookup_side(grid, lines, thresholds))
-    checked = check.results()  # nothing solved: every cell fails, none is rough
+    for chunk in check.pending():  # nothing solved: every cell fails, none is re-checked
+        check.record(chunk, {})
+    checked = check.results()
     checked["lookup_grade"][:] = 0
     checked["lookup_surplus"][:] = 0.0  # the correction runs, and changes nothing
     is_rough(checked["lookup_grade"])
+    checked["interpolation_grade"][:] = 0
     ds = assemble(grid, cells, lines, thresholds, checked=checked)
     tables = Tables.from_dataset(ds, Path("-"))
     # enough points for the lookup's parallel pipeline, as the cell check grades
