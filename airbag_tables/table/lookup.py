@@ -364,10 +364,11 @@ class Tables:
 
         Every landed-side cell of the chart range (a corner with N in 2-26 g, the
         useful region inside) was checked at build time against a direct solve at its
-        midpoint. Points in the cells whose error there is
-        above half the lookup tolerance (:data:`.limits.LOOKUP_TOLERANCE`) are solved
-        directly (``Source.SOLVED``); ``refine=False`` returns their interpolated values
-        as ``Source.ROUGH`` instead.
+        midpoint, and where the interpolation alone errs there by more than half the
+        lookup tolerance (:data:`.limits.LOOKUP_TOLERANCE`), at two more points, with
+        the check's correction added (:mod:`.check`). Points in the cells still above
+        half the tolerance are solved directly (``Source.SOLVED``); ``refine=False``
+        returns their interpolated values as ``Source.ROUGH`` instead.
 
         Parameters
         ----------
@@ -384,8 +385,9 @@ class Tables:
         refine : bool, optional
             Solve directly the points in cells whose checked error is above half the
             tolerance (the default). ``False`` keeps the lookup table-only: faster,
-            but its 99th percentile error over useful bags is about ten times larger
-            (measured: 3.3 % against 0.31 % in N; README, "Lookup accuracy and speed").
+            but its 99th percentile error over useful bags is larger (measured on
+            2,000: 0.79 % against 0.33 % in N, 0.014 against 0.0017 in sigma; README,
+            "Lookup accuracy and speed").
 
         Returns
         -------
