@@ -433,6 +433,35 @@ def test_bad_options(tmp_path, capsys) -> None:
     assert "only used with --backend dask" in capsys.readouterr().err
 
 
+def test_the_cell_check_runs_in_two_rounds_as_the_build_ran_it(small_table: Path) -> None:
+    # The check by hand, chunk by chunk: the midpoints, then (planned when the last
+    # midpoint is in) the re-check points of the cells rough by the interpolation
+    # alone; the same grades and surplus as the build's, which ran it in its pool
+    # beside the grid. A chunk recorded twice, or results asked for early, is an error.
+    from airbag_tables import open_tables
+    from airbag_tables.table.check import CellCheck
+
+    tables = open_tables(small_table)
+    stored = tables.dataset
+    check = CellCheck(stored.drop_vars(["lookup_grade", "interpolation_grade", "lookup_surplus"]))
+    with pytest.raises(RuntimeError, match="not complete"):
+        check.results()
+    rounds = 0
+    while chunks := check.pending():
+        rounds += 1
+        for i in chunks:
+            func, args, kwargs = check.task(i)
+            assert check.record(*func(*args, **kwargs)) > 0
+        with pytest.raises(ValueError, match="not awaited"):
+            check.record(chunks[0], {})
+    assert rounds == 2
+    assert check.complete
+    assert tables.lookup_check["rechecked"] > 0
+    out = check.results()
+    for name in ("lookup_grade", "interpolation_grade", "lookup_surplus"):
+        np.testing.assert_array_equal(out[name], stored[name].values, err_msg=name)
+
+
 def test_single_node_axes_are_checked_and_refined(tmp_path: Path) -> None:
     # a grid with one k and one burst node (the basic theory only): the cell check
     # treats a one-node axis as one cell, and a lookup in a rough cell is the solve

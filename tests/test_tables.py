@@ -224,8 +224,9 @@ def _recheck_coordinates(tables, cell: np.ndarray) -> np.ndarray:
 def test_rechecked_cells_are_graded_by_the_served_table(tables) -> None:
     # A cell the interpolation alone is rough in was solved again at two re-check
     # points; its lookup grade is the error there of the table as a lookup serves it
-    # (the surplus added), against independent solves here. Every other cell keeps
-    # its interpolation grade.
+    # (the surplus added), against independent solves here. A re-check point outside
+    # the table fails its cell (255), as a midpoint outside does, unless it lies on a
+    # face. Every cell not re-checked keeps its interpolation grade.
     from airbag_tables.table.check import bags_at
     from airbag_tables.table.interpolation import ROUGH_GRADE
 
@@ -238,20 +239,26 @@ def test_rechecked_cells_are_graded_by_the_served_table(tables) -> None:
     cells = np.argwhere(rechecked)
     rng = np.random.default_rng(8)
     tol = LOOKUP_TOLERANCE
-    graded, on_face = 0, 0
-    for cell in cells[rng.choice(len(cells), 150, replace=False)]:
+    graded, on_face, outside = 0, 0, 0
+    for cell in cells[rng.permutation(len(cells))[:3000]]:
+        if graded >= 150 and outside >= 3:
+            break
         W = _recheck_coordinates(tables, cell)
         bags = bags_at(tables, W)
-        if not (np.all(np.isfinite(bags["Q"])) and np.all(tables.inside(bags))):
+        with np.errstate(invalid="ignore"):
+            inside = np.isfinite(bags["Q"]) & tables.inside(bags)
+        g = grade[tuple(cell)]
+        face = np.arange(len(W)) % (len(W) // 2) > 0  # each point, then its face points
+        if np.any(~inside & ~face):
+            assert g == 255, (cell, g)
+            outside += 1
+            continue
+        if not inside.all():
             continue
         look = tables.lookup(*(bags[a] for a in AXES), refine=False)
         sols = [
-            solve(
-                *(float(bags[a][i]) for a in AXES[:3]),
-                k=bags["k"][i],
-                burst_psi=bags["burst_psi"][i],
-            )
-            for i in range(len(W))
+            solve(*(float(bags[a][i]) for a in AXES[:3]), k=bags["k"][i], burst_psi=b)
+            for i, b in enumerate(bags["burst_psi"])
         ]
         if not (look.valid.all() and all(s.status == Status.LANDED for s in sols)):
             continue
@@ -263,12 +270,12 @@ def test_rechecked_cells_are_graded_by_the_served_table(tables) -> None:
             )
             for i, s in enumerate(sols)
         )
-        g = grade[tuple(cell)]
-        assert abs(g - np.ceil(GRADE_SCALE * ratio)) <= 1, (cell, g, ratio)
+        assert abs(g - min(np.ceil(GRADE_SCALE * ratio), 250)) <= 1, (cell, g, ratio)
         graded += 1
         on_face += len(W) > 2
-    assert graded > 100
-    assert on_face > 20
+    assert graded >= 150
+    assert on_face > 25
+    assert outside >= 3
 
 
 def _complete_cells(surplus: np.ndarray, cells: np.ndarray) -> np.ndarray:

@@ -45,7 +45,7 @@ from .compute import (
 from .fingerprint import fingerprint
 from .grid import DEFAULT_GRID, Grid
 from .location import default_output
-from .schema import GRADE_MAX, GRADE_UNCHECKED, read_attrs, write_table
+from .schema import GRADE_UNCHECKED, read_attrs, write_table
 from .warmup import warm_kernels
 
 #: joblib backends a build runs on.
@@ -413,19 +413,22 @@ def _solve_blocks(
     config: dict[str, Any],
     *,
     progress: bool,
-) -> tuple[int, np.ndarray]:
+) -> tuple[int, dict[str, np.ndarray] | None]:
     """Solve the blocks ``todo`` in parallel, checkpointing each, and check the cells.
 
     The line blocks go first: once they are all solved the cell check
     (:class:`.check.CellCheck`) is planned here, its chunks go out ahead of the grid
     blocks still waiting, and the cells are graded here while the workers finish the
-    grid, so that neither the check nor its grading waits for the whole grid.
+    grid, so that neither the check nor its grading waits for the whole grid; the same
+    for the re-check's chunks, planned once the midpoints are in. (With the dask
+    backend every task of a pass goes out at its start, so the check's rounds run in
+    passes of their own after the grid.)
 
     Returns
     -------
     tuple
-        The cells solved now, and the cell check's ``lookup_grade`` and
-        ``lookup_surplus``.
+        The cells solved now, and the cell check's results
+        (:meth:`.check.CellCheck.results`).
     """
     from joblib import Parallel, delayed, parallel_config
     from tqdm.auto import tqdm
@@ -438,6 +441,8 @@ def _solve_blocks(
     def start_check() -> None:
         check = CellCheck(lookup_side(grid, done["lines"], thresholds))
         state["check"] = check
+        if check.complete:  # nothing to solve: no cell with a check point in the table
+            state["checked"] = check.results()
         ready.extend(check.pending())
         bar.total = base_total + check.size
         bar.refresh()
@@ -501,7 +506,7 @@ def _solve_blocks(
 def _summary(
     ds: Any, out: Path, grid: Grid, solved_now: int, resumed: int, wall_time: float
 ) -> BuildSummary:
-    from .interpolation import is_rough
+    from .interpolation import is_rechecked, is_rough
 
     status = ds["status"].values
     grade, plain = ds["lookup_grade"].values, ds["interpolation_grade"].values
@@ -515,6 +520,6 @@ def _summary(
         resumed_blocks=resumed,
         peak_memory_mb=_peak_memory_mb(),
         checked_cells=int(np.count_nonzero(grade != GRADE_UNCHECKED)),
-        rechecked_cells=int(np.count_nonzero(is_rough(plain) & (plain <= GRADE_MAX))),
+        rechecked_cells=int(np.count_nonzero(is_rechecked(plain))),
         rough_cells=int(np.count_nonzero(is_rough(grade))),
     )

@@ -32,7 +32,7 @@ from ..core.limits import CHART_N_RANGE, LOOKUP_TOLERANCE
 from ..solver import Status, solve_many
 from .coords import LOOKUP_VARS, burst_cap, burst_of, from_smooth, log_q_of
 from .grid import AXES
-from .interpolation import Source, _stage_parallel, is_rough
+from .interpolation import Source, _stage_parallel, is_rechecked
 from .lookup import Tables
 from .schema import GRADE_FAILED, GRADE_MAX, GRADE_SCALE, GRADE_UNCHECKED, SURPLUS_DIMS
 from .surplus import surplus_array
@@ -93,22 +93,21 @@ def cell_midpoints(tables: Tables) -> tuple[np.ndarray, dict[str, np.ndarray], n
     return _with_faces(tables, cells, _in_cells(nodes, cells, np.full(cells.shape, 0.5)))
 
 
-#: Where in its cell each of a rough cell's two re-check points lies along each axis
-#: (the fraction of the way from the cell's first node, in the lookup's coordinates):
-#: 1/4 or 3/4, alternating from one cell to the next along every axis, and the second
-#: point opposite the first (1 - t), so that each re-checked cell is sampled in two
-#: opposite quadrants. The surplus makes the table exact at the midpoints and the nodes:
-#: these points lie half-way between. Measured on the default table (2,000 random bags
-#: each): the cells graded rough by the interpolation re-graded at one such point let
-#: the default lookup's T1 error reach 0.011 at p99 in the useful region (tolerance
-#: 0.01); at two, 0.0069, with 21 % of useful bags solved instead of 30 %.
-RECHECK_FRACTIONS: tuple[float, float] = (0.25, 0.75)
+#: Where in its cell a rough cell's first re-check point lies along each axis (the
+#: fraction of the way from the cell's first node, in the lookup's coordinates): this
+#: or ``1 - RECHECK_T``, alternating from one cell to the next along every axis; the
+#: second point lies opposite the first (``1 - t`` on every axis), so that each
+#: re-checked cell is sampled in two opposite quadrants. The surplus makes the table
+#: exact at the midpoints and the nodes: these points lie half-way between. Why two
+#: points (a throw-away measurement before the choice, on 2,000 random bags a region):
+#: README, "Lookup accuracy and speed".
+RECHECK_T: float = 0.25
 
 
 def recheck_points(
     tables: Tables, cells: np.ndarray
 ) -> tuple[np.ndarray, dict[str, np.ndarray], np.ndarray]:
-    """The re-check points of landed-side cells ``cells`` (:data:`RECHECK_FRACTIONS`),
+    """The re-check points of landed-side cells ``cells`` (:data:`RECHECK_T`),
     with their projections on the k = 0 and no-patch faces for a cell on those faces
     (as :func:`cell_midpoints` checks its midpoint there).
 
@@ -125,8 +124,7 @@ def recheck_points(
         As :func:`cell_midpoints` returns them, for these points.
     """
     nodes = tables.stages.landed[2]
-    lo, hi = RECHECK_FRACTIONS
-    first = np.where((cells + np.arange(5)) % 2 == 0, lo, hi)
+    first = np.where((cells + np.arange(5)) % 2 == 0, RECHECK_T, 1.0 - RECHECK_T)
     both = np.concatenate([cells, cells])
     t = np.concatenate([first, 1.0 - first])
     return _with_faces(tables, both, _in_cells(nodes, both, t))
@@ -258,6 +256,12 @@ def regrade_cells(
     """``lookup_grade``: ``interpolation_grade`` with the re-checked cells graded by the
     table as a lookup serves it at their re-check points (the largest of a cell's).
 
+    The points are graded as the midpoints are: one outside the table (no bounce line
+    there, or Q beyond the table's range) fails its cell, as a midpoint outside does,
+    unless it lies on a face. That is the cautious side: the cell is solved by a
+    lookup. (Not counting such points instead frees 206 of the default table's
+    220,218 rough cells and changes 631 grades in all: measured, not taken.)
+
     Parameters
     ----------
     served : Tables
@@ -272,6 +276,7 @@ def regrade_cells(
     Returns
     -------
     ndarray of uint8, shape ``served.cell_shape``
+        The grades a lookup goes by (:func:`.interpolation.is_rough`).
     """
     grade = np.array(interpolation_grade, dtype=np.uint8)
     _cell_max(grade, cells, _point_grades(served, points, faces, solved)[0])
@@ -335,7 +340,9 @@ class _Points:
         self.solved = {name: np.full(len(self.cells), np.nan) for name in LOOKUP_VARS}
         self.solved["status"] = np.full(len(self.cells), -1, dtype=np.int8)
 
-    def as_args(self) -> tuple[np.ndarray, dict, np.ndarray, dict]:
+    def as_args(
+        self,
+    ) -> tuple[np.ndarray, dict[str, np.ndarray], np.ndarray, dict[str, np.ndarray]]:
         """``cells, points, faces, solved``, as the grading functions take them."""
         return self.cells, self.points, self.faces, self.solved
 
@@ -392,12 +399,18 @@ class CellCheck:
         grade = self._first["interpolation_grade"]
         surplus = (SURPLUS_DIMS, self._first["lookup_surplus"])
         self._served = Tables.from_dataset(self._ds.assign(lookup_surplus=surplus), _BEING_BUILT)
-        cells = np.argwhere(is_rough(grade) & (grade <= GRADE_MAX))
+        cells = np.argwhere(is_rechecked(grade))
         self._rounds.append(_Points(*recheck_points(self.tables, cells)))
         self._plan()
 
     def pending(self) -> list[int]:
-        """The chunks planned since the last call (all of them at the first)."""
+        """The chunks planned since the last call (all of them at the first).
+
+        Returns
+        -------
+        list of int
+            Their numbers, for :meth:`task` and :meth:`record`.
+        """
         new = list(range(self._handed, len(self.chunks)))
         self._handed = len(self.chunks)
         return new
@@ -412,6 +425,9 @@ class CellCheck:
     def record(self, chunk: int, solved: dict[str, np.ndarray]) -> int:
         """Keep the solves of chunk ``chunk`` (after the last midpoint's, the re-check's
         chunks are planned: :meth:`pending`); return its number of points."""
+        if chunk not in self._missing:
+            msg = f"chunk {chunk} of the cell check is not awaited (recorded already, or unknown)"
+            raise ValueError(msg)
         rnd, c = self.chunks[chunk]
         for name, v in solved.items():
             self._rounds[rnd].solved[name][c] = v

@@ -193,7 +193,7 @@ def lookup_side(grid: Grid, lines: dict[int, dict[str, np.ndarray]], thresholds:
     -------
     xarray.Dataset
         The burst threshold, bounce line and landed side, with the table's attributes;
-        no grid cubes, no ``lookup_grade``.
+        no grid cubes, none of the cell check's variables.
     """
     return to_dataset(grid, _line_arrays(lines, thresholds))
 
@@ -223,14 +223,13 @@ def assemble(
     progress : bool, optional
         Show a progress bar for the cell check.
     checked : dict of str to ndarray, optional
-        ``lookup_grade`` and ``lookup_surplus`` already computed by a
-        :class:`.check.CellCheck` of these lines.
+        ``lookup_grade``, ``interpolation_grade`` and ``lookup_surplus`` already
+        computed by a :class:`.check.CellCheck` of these lines.
 
     Returns
     -------
     xarray.Dataset
-        Every stored variable, ``lookup_grade`` and ``lookup_surplus`` included, with
-        CF metadata.
+        Every stored variable, the cell check's included, with CF metadata.
     """
     arrays = {
         name: np.concatenate([cells[b][name] for b in range(len(cells))])

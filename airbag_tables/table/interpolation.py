@@ -36,7 +36,7 @@ from .coords import (
     xi_of,
 )
 from .per_line import _per_line
-from .schema import GRADE_SCALE, GRADE_UNCHECKED
+from .schema import GRADE_MAX, GRADE_SCALE, GRADE_UNCHECKED
 from .stencil import _K_AXIS, _ON_NODE, _interval, _lagrange_k
 from .surplus import correction, work_arrays
 
@@ -80,11 +80,13 @@ _CUBIC, _LINEAR, _ROUGH = int(Source.CUBIC), int(Source.LINEAR), int(Source.ROUG
 _INVALID, _BOUNCES = int(Source.INVALID), int(Source.BOUNCES)
 
 
-#: Cells graded above this (half the tolerance) are ``Source.ROUGH``. The grade is the
-#: interpolation's error at the cell's check points before the surplus that makes the
-#: table exact there (:mod:`.surplus`). Measured over 2,000 random useful bags, this
-#: keeps the 99th percentile inside the tolerance with a margin of about a third; 0.7 of
-#: the tolerance solved fewer but let a larger largest error through (README, "Lookup
+#: Cells graded above this (half the tolerance) are ``Source.ROUGH``. The grade a lookup
+#: goes by, ``lookup_grade``, is the interpolation's error at the cell's check points
+#: (before the surplus that makes the table exact there, :mod:`.surplus`) or, in a cell
+#: it is rough in, the corrected table's at its re-check points (:mod:`.check`).
+#: Measured over 2,000 random useful bags on the interpolation's grade alone, this kept
+#: the 99th percentile inside the tolerance with a margin of about a third; 0.7 of the
+#: tolerance solved fewer but let a larger largest error through (README, "Lookup
 #: accuracy and speed").
 ROUGH_GRADE: int = GRADE_SCALE // 2
 
@@ -108,7 +110,7 @@ def is_rough(grade: np.ndarray) -> np.ndarray:
     Parameters
     ----------
     grade : ndarray of uint8
-        ``lookup_grade`` values.
+        ``lookup_grade`` or ``interpolation_grade`` values.
 
     Returns
     -------
@@ -118,6 +120,24 @@ def is_rough(grade: np.ndarray) -> np.ndarray:
     out = np.empty(grade.size, dtype=np.bool_)
     _rough_flat(grade.ravel(), out)
     return out.reshape(grade.shape)
+
+
+def is_rechecked(interpolation_grade: np.ndarray) -> np.ndarray:
+    """The cells the cell check solves again at their re-check points
+    (:func:`.check.recheck_points`): rough by the interpolation alone, with a measured
+    error (a cell that fails at its midpoint stays failed).
+
+    Parameters
+    ----------
+    interpolation_grade : ndarray of uint8
+        ``interpolation_grade`` values.
+
+    Returns
+    -------
+    ndarray of bool
+    """
+    g = np.asarray(interpolation_grade)
+    return is_rough(g) & (g <= GRADE_MAX)
 
 
 @njit(cache=True)
@@ -282,7 +302,8 @@ def _pipeline_range(
     """The three lookup stages for points ``p0:p1`` of ``U`` (log Q, log R, log S, k, burst).
 
     ``bt``, ``qb``, ``land`` are (values, ok, nodes) of the burst threshold, the bounce
-    line and the landed-side table; ``grade`` the landed-side cells' ``lookup_grade``,
+    line and the landed-side table; ``grade`` the landed-side cells' ``lookup_grade``
+    (``interpolation_grade`` with ``span_given``, which reads no surplus),
     ``surplus`` their ``lookup_surplus``, from which the point's correction is built
     (:func:`.surplus.correction`, from the cells around it) and added to its values
     (:func:`.coords.shift_smooth_row`), but not with ``span_given``.

@@ -59,12 +59,12 @@ from .interpolation import (
     Source,
     _pipeline_parallel,
     _pipeline_range,
+    is_rechecked,
     is_rough,
 )
 from .location import default_table
 from .per_line import mixed_blocks, xi_stencils
 from .schema import (
-    GRADE_MAX,
     GRADE_UNCHECKED,
     LOOKUP_LAYOUT,
     TableError,
@@ -288,9 +288,7 @@ class Tables:
         return {
             "cells": int(self._grade.size),
             "checked": int(np.count_nonzero(self._grade != GRADE_UNCHECKED)),
-            "rechecked": int(
-                np.count_nonzero(is_rough(self._plain_grade) & (self._plain_grade <= GRADE_MAX))
-            ),
+            "rechecked": int(np.count_nonzero(is_rechecked(self._plain_grade))),
             "rough": int(np.count_nonzero(is_rough(self._grade))),
             "tolerance": dict(LOOKUP_TOLERANCE),
         }

@@ -119,8 +119,9 @@ def compile_lookup() -> float:
     grid = _probe_grid()
     cells, lines, thresholds = synthetic_blocks(grid)
     check = CellCheck(lookup_side(grid, lines, thresholds))
-    for chunk in check.pending():  # nothing solved: every cell fails, none is re-checked
-        check.record(chunk, {})
+    while chunks := check.pending():  # nothing solved: every cell fails, none is re-checked
+        for chunk in chunks:
+            check.record(chunk, {})
     checked = check.results()
     checked["lookup_grade"][:] = 0
     checked["lookup_surplus"][:] = 0.0  # the correction runs, and changes nothing
