@@ -76,6 +76,13 @@ if TYPE_CHECKING:  # the inversions import scipy.optimize: loaded on first use
     from .inversion import Candidate, Inversion
 
 
+#: The :class:`Source` codes as plain ints, for numpy to compare with (an enum member it
+#: probes for ``__array__`` and the like first: 9.5 us against 2.2 us for an array of
+#: 10, 13 us against 0.5 us for a scalar, measured).
+_CODE: dict[str, int] = {s.name: int(s) for s in Source}
+_ROUGH_CODE: int = _CODE["ROUGH"]
+
+
 @dataclass(frozen=True)
 class Lookup:
     """Result of :meth:`Tables.lookup`; arrays of the broadcast query shape.
@@ -104,7 +111,7 @@ class Lookup:
     @property
     def valid(self) -> np.ndarray:
         """True where the values are numbers (interpolated or solved)."""
-        return self.source <= Source.SOLVED
+        return self.source <= _CODE["SOLVED"]
 
     @property
     def useful(self) -> np.ndarray:
@@ -239,6 +246,12 @@ class Tables:
         self._k_map = k_map_of(self.grid)
         self._log_q_max = math.log(self.grid.axis("Q").values[-1])
         self._log_q_span = np.array([math.log(self.grid.axis("Q").values[0]), self._log_q_max])
+        # per axis, what a one-point lookup checks and how it maps the value (the domain,
+        # the table's range, log or not), worked out once: measured in one process, a
+        # one-point table-only call 51.8-56.9 -> 41.5 us with the 0-d views below
+        self._scalar_axes = tuple(
+            (*DOMAIN[a.name], a.values[0], a.values[-1], a.scale == "log") for a in self.grid.axes
+        )
 
     @classmethod
     def from_dataset(cls, dataset: Any, path: Path) -> Tables:
@@ -480,21 +493,19 @@ class Tables:
     def _lookup_scalar(self, *values: float, refine: bool) -> Lookup | None:
         """One point from Python floats, without array overhead; None to take the long way."""
         U = np.empty((1, 5))
-        for j, (a, x) in enumerate(zip(self.grid.axes, values, strict=True)):
-            low, low_open = DOMAIN[a.name]
+        for j, (axis, x) in enumerate(zip(self._scalar_axes, values, strict=True)):
+            low, low_open, lo, hi, log = axis
             x = float(x)
             if not (math.isfinite(x) and (x > low if low_open else x >= low)):
                 return None  # the array path raises the standard message
-            lo, hi = a.values[0], a.values[-1]
             if not (lo <= x <= hi):
                 return None
-            U[0, j] = math.log(x) if a.scale == "log" else x
+            U[0, j] = math.log(x) if log else x
         o, src = self._interpolate(U, parallel=False, skip_rough=refine)
-        if refine and src[0] == Source.ROUGH:
+        if refine and int(src[0]) == _ROUGH_CODE:  # a plain int (_CODE)
             return None  # solved by the array path
-        return Lookup(
-            *(np.asarray(o[0, j]) for j in range(len(LOOKUP_VARS))), source=np.asarray(src[0])
-        )
+        # 0-d views of the fresh result (np.asarray of each scalar took twice as long)
+        return Lookup(*map(o[0].__getitem__, _ZERO_D), source=src[0, ...])
 
     def bounce_line(self, R: Any, S: Any, k: Any = 0.0, burst_psi: Any = 0.0) -> np.ndarray:
         """Orifice parameter of the bounce line, interpolated from the table.
@@ -565,6 +576,10 @@ class Tables:
         return inversion.shortest_bag(self, S, N_max, sigma_max, k, burst_psi, T1_max)
 
 
+#: Keys of the 0-d view of each looked-up quantity in a one-point result row.
+_ZERO_D: tuple[tuple[int, Any], ...] = tuple((j, Ellipsis) for j in range(len(LOOKUP_VARS)))
+
+
 def _k_eta_chunks(n_lead: int, n_k: int, n_eta: int) -> Iterator[tuple]:
     """Index keys of a stored array's (k, eta) chunks, ``n_lead`` whole axes before them
     (the landed side's and the surplus's chunks in the file)."""
@@ -583,8 +598,8 @@ def _solve_flagged(
     """Solve, in place, the points in rough cells (``refine``) and, with ``direct``, the
     flagged or outside ones."""
     n = source.size
-    rough = (source == Source.ROUGH) if refine else np.zeros(n, dtype=bool)
-    need = np.flatnonzero(rough | (source >= Source.INVALID) if direct else rough)
+    rough = (source == _ROUGH_CODE) if refine else np.zeros(n, dtype=bool)
+    need = np.flatnonzero(rough | (source >= _CODE["INVALID"]) if direct else rough)
     if not need.size:
         return
     sol = solve_many(*(flat[name][need] for name in AXES), parallel=need.size >= 256)
@@ -593,8 +608,8 @@ def _solve_flagged(
     keep = sol.success if direct else sol.status == Status.LANDED
     for j, name in enumerate(LOOKUP_VARS):
         out[need, j] = np.where(keep, getattr(sol, name), np.nan)
-    failed = np.where(sol.bounces > 0, Source.BOUNCES, Source.INVALID)
-    source[need] = np.where(keep, Source.SOLVED, np.where(rough[need], failed, source[need]))
+    failed = np.where(sol.bounces > 0, _CODE["BOUNCES"], _CODE["INVALID"])
+    source[need] = np.where(keep, _CODE["SOLVED"], np.where(rough[need], failed, source[need]))
 
 
 def default_tables() -> Tables:
