@@ -55,7 +55,11 @@ from .coords import (
 )
 from .grid import AXES, Grid
 from .interpolation import (
+    _BOUNCES,
     _CHUNK,
+    _INVALID,
+    _ROUGH,
+    _SOLVED,
     Source,
     _pipeline_parallel,
     _pipeline_range,
@@ -74,13 +78,6 @@ from .surplus import surplus_shape
 
 if TYPE_CHECKING:  # the inversions import scipy.optimize: loaded on first use
     from .inversion import Candidate, Inversion
-
-
-#: The :class:`Source` codes as plain ints, for numpy to compare with (an enum member it
-#: probes for ``__array__`` and the like first: 9.5 us against 2.2 us for an array of
-#: 10, 13 us against 0.5 us for a scalar, measured).
-_CODE: dict[str, int] = {s.name: int(s) for s in Source}
-_ROUGH_CODE: int = _CODE["ROUGH"]
 
 
 @dataclass(frozen=True)
@@ -111,7 +108,7 @@ class Lookup:
     @property
     def valid(self) -> np.ndarray:
         """True where the values are numbers (interpolated or solved)."""
-        return self.source <= _CODE["SOLVED"]
+        return self.source <= _SOLVED  # plain int codes (interpolation._SOLVED)
 
     @property
     def useful(self) -> np.ndarray:
@@ -502,7 +499,7 @@ class Tables:
                 return None
             U[0, j] = math.log(x) if log else x
         o, src = self._interpolate(U, parallel=False, skip_rough=refine)
-        if refine and int(src[0]) == _ROUGH_CODE:  # a plain int (_CODE)
+        if refine and int(src[0]) == _ROUGH:
             return None  # solved by the array path
         # 0-d views of the fresh result (np.asarray of each scalar took twice as long)
         return Lookup(*map(o[0].__getitem__, _ZERO_D), source=src[0, ...])
@@ -598,8 +595,8 @@ def _solve_flagged(
     """Solve, in place, the points in rough cells (``refine``) and, with ``direct``, the
     flagged or outside ones."""
     n = source.size
-    rough = (source == _ROUGH_CODE) if refine else np.zeros(n, dtype=bool)
-    need = np.flatnonzero(rough | (source >= _CODE["INVALID"]) if direct else rough)
+    rough = (source == _ROUGH) if refine else np.zeros(n, dtype=bool)
+    need = np.flatnonzero(rough | (source >= _INVALID) if direct else rough)
     if not need.size:
         return
     sol = solve_many(*(flat[name][need] for name in AXES), parallel=need.size >= 256)
@@ -608,8 +605,8 @@ def _solve_flagged(
     keep = sol.success if direct else sol.status == Status.LANDED
     for j, name in enumerate(LOOKUP_VARS):
         out[need, j] = np.where(keep, getattr(sol, name), np.nan)
-    failed = np.where(sol.bounces > 0, _CODE["BOUNCES"], _CODE["INVALID"])
-    source[need] = np.where(keep, _CODE["SOLVED"], np.where(rough[need], failed, source[need]))
+    failed = np.where(sol.bounces > 0, _BOUNCES, _INVALID)
+    source[need] = np.where(keep, _SOLVED, np.where(rough[need], failed, source[need]))
 
 
 def default_tables() -> Tables:
