@@ -17,7 +17,6 @@ repository root):
 from __future__ import annotations
 
 import argparse
-import time
 from pathlib import Path
 
 import numpy as np
@@ -28,17 +27,14 @@ from airbag_tables.table.coords import axis_coordinate
 from airbag_tables.table.grid import AXES
 from airbag_tables.table.interpolation import _pipeline_range, _stage_parallel
 from airbag_tables.table.lookup import Tables
+from benchmarks import bench_lookup
 from tests.sampling import lookup_coordinates, region_sample
 
 
 def best_of(fn, repeat: int = 5) -> float:
+    """Best time of ``fn`` [s], after one call to warm it."""
     fn()
-    times = []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
-    return min(times)
+    return bench_lookup.best_of(fn, repeat)
 
 
 @njit(cache=True)
@@ -47,24 +43,9 @@ def _nothing(bt, qb, land, grade, surplus, lines, skip_rough, per_line, b_max,
     return p1
 
 
-def _one_call_floor(tables: Tables) -> float:
-    """Time of one numba call with the pipeline's arguments (one point) [s]."""
-    U = np.zeros((1, 5))
-    out, source, log_qb = np.empty((1, 4)), np.empty(1, np.int8), np.empty(1)
-    t = tables
-    args = (t._bt, t._qb, t._land, t._grade, t._surplus, t._lines, False, True, t._b_max,
-            t._log_q_span, t._log_sk, t._k_map, False, U, out, source, log_qb, 0, 1)  # fmt: skip
-    n = 20_000
-
-    def calls() -> None:
-        for _ in range(n):
-            _nothing(*args)
-
-    return best_of(calls, 3) / n
-
-
-def _one_point(tables: Tables, U: np.ndarray) -> float:
-    """Time of the whole pipeline for one point, called directly [s]."""
+def _per_call(kernel, tables: Tables, U: np.ndarray) -> float:
+    """Time of one call of ``kernel`` with the pipeline's arguments for the first point
+    of ``U`` [s]."""
     t = tables
     V = U[:1].copy()
     out, source, log_qb = np.empty((1, 4)), np.empty(1, np.int8), np.empty(1)
@@ -74,7 +55,7 @@ def _one_point(tables: Tables, U: np.ndarray) -> float:
 
     def calls() -> None:
         for _ in range(n):
-            _pipeline_range(*args)
+            kernel(*args)
 
     return best_of(calls, 3) / n
 
@@ -96,7 +77,7 @@ def main() -> None:
             a: np.full(n, bags[a][0]) * (1 + 1e-9 * rng.standard_normal(n)) for a in AXES
         },
     }
-    floor = _one_call_floor(tables)
+    floor = _per_call(_nothing, tables, np.zeros((1, 5)))
     print(f"{n} queries a set, one numba thread, best of 5")
     print(f"baseline: a numba call with the pipeline's arguments, a no-op: {1e6 * floor:.1f} us")
     for label, pts in cases.items():
@@ -134,7 +115,7 @@ def main() -> None:
         for name, t in times.items():
             per = 1e6 * t / n
             print(f"  {name:36s} {t:7.3f} s  {per:6.1f} us a query  {t / whole:5.2f}x the pipeline")
-        one = _one_point(tables, U)
+        one = _per_call(_pipeline_range, tables, U)
         label_one = "one point, one call"
         print(f"  {label_one:36s} {1e6 * one:6.1f} us  ({one / floor:.1f}x the call floor)")
 
