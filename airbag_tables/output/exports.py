@@ -12,8 +12,10 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 import shutil
 import tempfile
+from collections.abc import Iterable, Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -146,31 +148,55 @@ def export_tables(
                 csv.writer(fh).writerows(_chart_blocks(ds, S, kk, b))
             written.append(path)
         return written
-    from openpyxl import Workbook
-
-    out.parent.mkdir(parents=True, exist_ok=True)
-    wb = Workbook(write_only=True)
-    ws = wb.create_sheet("about")
-    ws.append(["field", "value"])
-    for row in _provenance(tables):
-        ws.append(list(row))
-    ws = wb.create_sheet("cells")
-    ws.append(header)
-    for row in _long_rows(ds):
-        ws.append([float(x) for x in row[:-1]] + [row[-1]])
-    for S, kk, b in _combos(ds):
-        ws = wb.create_sheet(f"S{S:.4g} k{kk:g} b{b:g}"[:31])
-        for row in _chart_blocks(ds, S, kk, b):
-            ws.append([_cell(x) for x in row])
-    wb.save(out)
+    sheets = [
+        ("about", [["field", "value"], *map(list, _provenance(tables))]),
+        ("cells", _cells_rows(header, ds)),
+        *(
+            (f"S{S:.4g} k{kk:g} b{b:g}", map(_cells, _chart_blocks(ds, S, kk, b)))
+            for S, kk, b in _combos(ds)
+        ),
+    ]
+    _write_xlsx(out, sheets)
     return [out]
 
 
-def _cell(text: str) -> Any:
+def _cells_rows(header: list[str], ds: Any) -> Iterator[list[Any]]:
+    yield header
+    for row in _long_rows(ds):
+        yield [float(x) for x in row[:-1]] + [row[-1]]
+
+
+def _cells(row: list[str]) -> list[Any]:
+    """A chart block's row for a workbook: numbers as numbers, empty text as a blank."""
+    out: list[Any] = []
+    for text in row:
+        try:
+            out.append(float(text))
+        except ValueError:
+            out.append(text or None)
+    return out
+
+
+def _write_xlsx(out: Path, sheets: Iterable[tuple[str, Iterable[list[Any]]]]) -> None:
+    """Write ``sheets`` (name, rows) as one workbook, row by row (xlsxwriter's constant
+    memory mode: each row goes to disk as it is written). A NaN or infinite number is
+    left blank, as the CSV files leave it empty. (xlsxwriter here, not openpyxl: the
+    default exports' two workbooks took 2.6-2.8x less time, measured on their rows.)"""
+    import xlsxwriter
+
+    out.parent.mkdir(parents=True, exist_ok=True)
+    wb = xlsxwriter.Workbook(str(out), {"constant_memory": True})
     try:
-        return float(text)
-    except ValueError:
-        return text
+        for name, rows in sheets:
+            ws = wb.add_worksheet(name[:31])
+            for i, row in enumerate(rows):
+                ws.write_row(i, 0, [_blank_non_finite(v) for v in row])
+    finally:
+        wb.close()
+
+
+def _blank_non_finite(v: Any) -> Any:
+    return None if isinstance(v, float) and not math.isfinite(v) else v
 
 
 def default_exports_path(table_path: str | Path) -> Path:
@@ -374,17 +400,6 @@ def write_design_tables(
                 csv.writer(fh).writerows(rows)
             written.append(path)
         return written
-    from openpyxl import Workbook
-
-    out.parent.mkdir(parents=True, exist_ok=True)
-    wb = Workbook(write_only=True)
-    for name, rows in (
-        ("about", [["field", "value"], *map(list, about)]),
-        *sheets,
-        ("notes", _design_notes(dt)),
-    ):
-        ws = wb.create_sheet(name[:31])
-        for row in rows:
-            ws.append(row)
-    wb.save(out)
+    about_rows = [["field", "value"], *map(list, about)]
+    _write_xlsx(out, [("about", about_rows), *sheets, ("notes", _design_notes(dt))])
     return [out]
