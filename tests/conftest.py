@@ -13,6 +13,26 @@ import pytest
 HERE = Path(__file__).parent
 DATA = HERE / "data"
 
+#: The suite's longest files, longest first (``python -m pytest --durations=0``: 30-55
+#: s of tests each, the next under 21 s). They are collected first, so that the
+#: per-file scheduling of the two workers (``--dist loadfile``) hands them out first
+#: and the short files even the workers out at the end.
+LONG_FILES: tuple[str, ...] = (
+    "test_build.py",
+    "test_solver_accuracy.py",
+    "test_cli_design.py",
+    "test_cli.py",
+    "test_tables.py",
+    "test_solver_options.py",
+    "test_inversion.py",
+)
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Run :data:`LONG_FILES` first (a stable sort: each file's own order is kept)."""
+    rank = {name: i for i, name in enumerate(LONG_FILES)}
+    items.sort(key=lambda item: rank.get(item.path.name, len(rank)))
+
 
 def fresh_python(code: str) -> str:
     """The standard output of ``code`` run by a fresh interpreter at the checkout's root,
