@@ -43,6 +43,18 @@ def fresh_python(code: str) -> str:
     ).stdout  # fmt: skip
 
 
+def burst_cap_psi(threshold_psi: float, b_max: float, bend: float) -> float:
+    """The burst pressure at the lookup's ``eta = 1`` [psi], written out here from its
+    definition: the burst threshold ``b*`` up to ``b_max``, then ``b_max (1 + bend u /
+    sqrt(1 + u^2))`` with ``u = (b*/b_max - 1) / bend``."""
+    if b_max <= 0:
+        return 0.0
+    if threshold_psi <= b_max:
+        return threshold_psi
+    u = (threshold_psi / b_max - 1.0) / bend
+    return b_max * (1.0 + bend / ((1.0 / u) ** 2 + 1.0) ** 0.5)  # u / sqrt(1 + u^2)
+
+
 def read_table1() -> list[dict[str, float]]:
     """Browning (1963) Table 1, theoretical results for the RAE drop tests.
 

@@ -64,13 +64,26 @@ def region_sample(
     return {a: np.concatenate(v)[:n] for a, v in pts.items()}
 
 
+def burst_thresholds(tables, pts: dict[str, np.ndarray]) -> np.ndarray:
+    """The table's burst threshold ``b*`` [psi] at bags ``pts`` (its interpolation over
+    R, S, k, as a lookup reads it)."""
+    from airbag_tables.table.interpolation import _stage_parallel
+
+    n = pts["Q"].size
+    V = np.stack([np.zeros(n), np.log(pts["R"]), np.log(pts["S"]), pts["k"], np.zeros(n)], -1)
+    out, src = np.empty((n, 1)), np.empty(n, dtype=np.int8)
+    bt = tables.stages.burst_threshold
+    _stage_parallel(bt[0], bt[1], *bt[2], V, out, src)
+    return np.exp(out[:, 0])
+
+
 def lookup_coordinates(tables, pts: dict[str, np.ndarray]) -> np.ndarray:
     """The lookup's coordinates of bags ``pts``, through the table's own burst threshold
     and bounce line (as a lookup maps them; the inverse is
     :func:`airbag_tables.table.check.bags_at`): shape (n, 5), ``xi``, log R, log S, k,
     ``eta``, unclipped (``xi`` < 0 or NaN beyond the bounce line, ``eta`` > 1 for a
     patch that never bursts)."""
-    from airbag_tables.table.coords import burst_cap, xi_of
+    from airbag_tables.table.coords import burst_caps, xi_of
     from airbag_tables.table.interpolation import _stage_parallel
 
     st = tables.stages
@@ -79,7 +92,7 @@ def lookup_coordinates(tables, pts: dict[str, np.ndarray]) -> np.ndarray:
     out, src = np.empty((n, 1)), np.empty(n, dtype=np.int8)
     bt, qb = st.burst_threshold, st.bounce_line
     _stage_parallel(bt[0], bt[1], *bt[2], V, out, src)
-    cap = burst_cap(np.exp(out[:, 0]), st.b_max)
+    cap = burst_caps(np.exp(out[:, 0]), st.b_max)
     with np.errstate(invalid="ignore", divide="ignore"):
         V[:, 4] = np.where(pts["burst_psi"] > 0, pts["burst_psi"] / cap, 0.0)
     eta = V[:, 4].copy()

@@ -19,11 +19,12 @@ import xarray as xr
 import build_tables
 from airbag_tables import Status, solve_many
 from airbag_tables.table.build import BuildError, build
+from airbag_tables.table.coords import CAP_BEND
 from airbag_tables.table.fingerprint import fingerprint
 from airbag_tables.table.grid import AXES, DEFAULT_GRID, Grid
 from airbag_tables.table.schema import FLOAT_VARS, INT_VARS, SCHEMA_VERSION
 
-from .conftest import check_rough_point_is_solved
+from .conftest import burst_cap_psi, check_rough_point_is_solved
 
 SMALL = {
     "Q": {"start": 0.3, "stop": 3.0, "num": 5},
@@ -127,7 +128,7 @@ def test_file_is_self_describing_and_matches_direct_solves(small_table: Path) ->
 
         def line(idx):
             i, j, m, e = idx
-            burst = ds.eta.values[e] * min(bt[i, j, m], b_max)
+            burst = ds.eta.values[e] * burst_cap_psi(bt[i, j, m], b_max, CAP_BEND)
             return (
                 grid.axis("R").values[i],
                 grid.line_s[j],

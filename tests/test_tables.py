@@ -11,12 +11,13 @@ import pytest
 from airbag_tables import Source, Status, open_tables, solve, solve_many
 from airbag_tables.core.limits import LOOKUP_TOLERANCE
 from airbag_tables.table.check import cell_midpoints
+from airbag_tables.table.coords import CAP_BEND, burst_caps
 from airbag_tables.table.grid import AXES, DEFAULT_GRID
 from airbag_tables.table.location import packaged_table
 from airbag_tables.table.schema import GRADE_SCALE, GRADE_UNCHECKED, SCHEMA_VERSION
 
-from .conftest import check_rough_point_is_solved
-from .sampling import measure
+from .conftest import burst_cap_psi, check_rough_point_is_solved
+from .sampling import burst_thresholds, measure, region_sample
 
 
 @pytest.fixture(scope="module")
@@ -51,15 +52,19 @@ def test_lookup_reproduces_the_landed_table_nodes(tables) -> None:
     ds = tables.dataset
     qb = ds.Q_bounce.values
     bt = ds.burst_threshold_psi.values
-    lines = np.argwhere(np.isfinite(qb))[::997]
     q_max = DEFAULT_GRID.axis("Q").values[-1]
     b_max = DEFAULT_GRID.axis("burst_psi").values[-1]
+    # a line's burst pressure: eta times the cap; above b_max (on lines with b* > b_max
+    # the cap bends up to 1.25 b_max) the line lies beyond the table's burst range,
+    # where no lookup is asked
+    burst = ds.eta.values * np.vectorize(burst_cap_psi)(bt, b_max, CAP_BEND)[..., None]
+    lines = np.argwhere(np.isfinite(qb) & (burst <= b_max))[::997]
     n_valid = 0
     for line in lines:
         i, j, m, e = line
         R, k = DEFAULT_GRID.axis("R").values[i], DEFAULT_GRID.axis("k").values[m]
         S = DEFAULT_GRID.line_s[j]  # the lookup side's loading nodes
-        b = ds.eta.values[e] * min(bt[i, j, m], b_max)
+        b = burst[i, j, m, e]
         q = qb[tuple(line)]
         Q = np.minimum(q * (q_max / q) ** ds.xi.values, q_max)
         res = tables.lookup(Q, R, S, k, b, refine=False)
@@ -130,6 +135,55 @@ def test_table_only_lookup_accuracy(tables) -> None:
     # table with it: 89-93 % of the tail in them, measured, 97 % before the surplus)
     assert np.mean(src[bad] == Source.ROUGH) > 0.85
     assert np.mean(src == Source.ROUGH) < 0.6
+
+
+def test_the_burst_cap_is_the_threshold_below_b_max_and_bends_smoothly_above() -> None:
+    # The cap (the burst pressure at eta = 1) against its definition written out in
+    # the tests: b* itself up to b_max, then a bend of continuous slope and curvature,
+    # never below b_max nor above b*, tending to (1 + CAP_BEND) b_max.
+    b_max = 10.0
+    b = np.concatenate([np.linspace(0.5, 40.0, 397), [10.0, 1e3, 1e300]])
+    cap = burst_caps(b, b_max)
+    ref = np.array([burst_cap_psi(x, b_max, CAP_BEND) for x in b])
+    np.testing.assert_allclose(cap, ref, rtol=1e-14, atol=0)
+    below = b <= b_max
+    assert np.array_equal(cap[below], b[below])
+    assert np.all(cap[~below] >= b_max)
+    assert np.all(cap[~below] <= b[~below])
+    assert cap[-1] == pytest.approx((1 + CAP_BEND) * b_max, rel=1e-12)
+    # one-sided first and second differences at b_max agree (C2): the old min() had a
+    # slope of 1 below and 0 above
+    h = 1e-3
+    lo, mid, hi = burst_caps(np.array([b_max - h, b_max, b_max + h]), b_max)
+    assert (mid - lo) / h == pytest.approx((hi - mid) / h, abs=1e-3)
+    d2_hi = (burst_caps(np.array([b_max + 2 * h]), b_max)[0] - 2 * hi + mid) / h**2
+    assert abs(d2_hi) < 0.1  # 0 on the linear side; O(h / CAP_BEND^2) on the bend
+    assert burst_caps(np.array([3.0]), 0.0)[0] == 0.0  # a grid without a patch
+
+
+def test_where_the_burst_threshold_passes_b_max_the_table_alone_is_accurate(tables) -> None:
+    # Useful bags on lines whose burst threshold b* lies near the grid's largest burst
+    # pressure (8-12.5 psi, b_max 10): with eta over min(b*, b_max) the table alone
+    # kinked there (3,000 useful bags: 9.1 % of these outside the tolerance, T1 p99
+    # 0.026); over the smooth cap none was (T1 p99 0.0049). Against direct solves.
+    pts = region_sample(tables, 2500, seed=23, region="useful")
+    bstar = burst_thresholds(tables, pts)
+    near = (bstar >= 8.0) & (bstar < 12.5)
+    pts = {a: v[near] for a, v in pts.items()}
+    assert near.sum() >= 300
+    sol = solve_many(*(pts[a] for a in AXES))
+    look = tables.lookup(*(pts[a] for a in AXES), refine=False)
+    ok = look.valid
+    assert ok.mean() > 0.98
+    tol = LOOKUP_TOLERANCE
+    err = {
+        "N": np.abs(look.N / sol.N - 1)[ok],
+        "sigma": np.abs(look.sigma - sol.sigma)[ok],
+        "T1": np.abs(look.T1 - sol.T1)[ok],
+    }
+    for name, e in err.items():
+        assert np.percentile(e, 99) <= tol[name], (name, np.percentile(e, 99))
+        assert e.max() <= 2 * tol[name], (name, e.max())
 
 
 @pytest.fixture(scope="module")
@@ -340,7 +394,6 @@ def test_the_surplus_is_continuous_across_cell_faces(tables, plain) -> None:
 
     rng = np.random.default_rng(37)
     nodes = tables.stages.landed[2]
-    q_lo, q_hi = tables.range("Q")
     n = 3000
     for ax, where in itertools.product(range(5), ("face", "middle")):
         nd = nodes[ax]
@@ -353,7 +406,9 @@ def test_the_surplus_is_continuous_across_cell_faces(tables, plain) -> None:
             W[:, ax] = face + d
             sides.append(bags_at(tables, W))
         with np.errstate(invalid="ignore"):
-            inside = [np.isfinite(b["Q"]) & (b["Q"] >= q_lo) & (b["Q"] <= q_hi) for b in sides]
+            # (Q in the table's range; the burst too: where b* > b_max, the cap bends up
+            # to 1.25 b_max, and eta near 1 lies beyond the table's burst range)
+            inside = [np.isfinite(b["Q"]) & tables.inside(b) for b in sides]
         ok = inside[0] & inside[1]
         corr = []
         for b in sides:

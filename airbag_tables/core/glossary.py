@@ -25,7 +25,11 @@ _GLOSSARY: dict[str, tuple[str, str]] = {
     ),
     "xi": ("1", "landed-side orifice coordinate log(Q/Q_bounce) / log(Q_max/Q_bounce)"),
     "S_line": ("1", "bag-loading parameter S at the lookup side's nodes (the S axis, refined)"),
-    "eta": ("1", "lookup burst coordinate burst_psi / min(burst_threshold_psi, burst_psi max)"),
+    "eta": (
+        "1",
+        "lookup burst coordinate burst_psi / cap: cap = burst_threshold_psi up to the "
+        "largest burst_psi, bending smoothly above it",
+    ),
     "burst_threshold_psi": ("psi", "largest patch burst pressure that still bursts"),
     "N_landed": ("g", "peak retardation on the landed side of the bounce line"),
     "sigma_landed": ("1", "ground-impact speed ratio on the landed side of the bounce line"),

@@ -30,7 +30,7 @@ import numpy as np
 
 from ..core.limits import CHART_N_RANGE, LOOKUP_TOLERANCE
 from ..solver import Status, solve_many
-from .coords import LOOKUP_VARS, burst_cap, burst_of, from_smooth, log_q_of
+from .coords import LOOKUP_VARS, burst_caps, burst_of, from_smooth, log_q_of
 from .grid import AXES
 from .interpolation import Source, _stage_parallel, is_rechecked
 from .lookup import Tables
@@ -190,7 +190,7 @@ def bags_at(tables: Tables, W: np.ndarray) -> dict[str, np.ndarray]:
     V[:, 4] = 0.0
     bt, qb = st.burst_threshold, st.bounce_line
     _stage_parallel(bt[0], bt[1], *bt[2], V, out, src)
-    cap = burst_cap(np.exp(out[:, 0]), st.b_max)
+    cap = burst_caps(np.exp(out[:, 0]), st.b_max)
     V[:, 4] = W[:, 4]
     _stage_parallel(qb[0], qb[1], *qb[2], V, out, src)
     log_qb = np.where(src == Source.INVALID, np.nan, out[:, 0])

@@ -130,7 +130,7 @@ def solve_lines(
     start = block * BLOCK_LINES
     stop = min(start + BLOCK_LINES, grid.n_lines)
     pts = grid.line_points(start, stop)
-    # the lines' burst pressures: eta * min(b*, b_max)
+    # the lines' burst pressures: eta * cap (coords.burst_cap)
     idx = np.unravel_index(np.arange(start, stop), grid.line_shape)
     b_max = grid.axis("burst_psi").values[-1]
     pts["burst_psi"] = line_bursts(pts["burst_psi"], thresholds[idx[0], idx[1], idx[2]], b_max)

@@ -8,12 +8,14 @@
   ``c = K_LOAD / S`` (:func:`k_stretch`).
 * The landed-side orifice coordinate ``xi = log(Q/Q_b) / log(Q_max/Q_b)`` of the bounce
   line ``Q_b``, and back (:func:`xi_of`, :func:`log_q_of`).
-* The burst coordinate ``eta = burst / min(b*, b_max)`` of the burst threshold ``b*``
-  and the grid's largest burst pressure ``b_max``, and back (:func:`burst_cap`,
-  :func:`eta_of`, :func:`burst_of`, and :func:`line_bursts`, the build's form).
+* The burst coordinate ``eta = burst / cap`` of the burst threshold ``b*``, the cap
+  ``b*`` up to the grid's largest burst pressure ``b_max`` and bending smoothly above
+  it, and back (:func:`burst_cap`, :func:`burst_caps`, :func:`eta_of`, :func:`burst_of`,
+  and :func:`line_bursts`, the build's form).
 
-The maps use only +, -, *, / and min, so the compiled forms (called from the lookup
-kernels) and the same functions called on numpy arrays give the same bits.
+The maps use only +, -, *, /, min and sqrt (rounded exactly), so the compiled forms
+(called from the lookup kernels) and the same functions called on numpy arrays give the
+same bits; the cap is one compiled function for both.
 """
 
 from __future__ import annotations
@@ -216,15 +218,82 @@ def log_q_of(xi, log_qb, log_q_max):
     return log_qb + xi * (log_q_max - log_qb)
 
 
+#: Width of the burst cap's bend above ``b_max``, as a fraction of ``b_max``
+#: (:func:`burst_cap`): the cap rises from ``b_max`` towards ``(1 + CAP_BEND) b_max``.
+#: The table's neighbouring (R, S_line, k) nodes differ by 6-13 % in ``b*`` where it
+#: passes 10 psi (the default grid's ``b_max``), so the bend spans a few of them.
+CAP_BEND: float = 0.25
+
+
 @njit(cache=True)
 def burst_cap(threshold_psi, b_max):
-    """``min(b*, b_max)`` [psi]: the burst pressure at ``eta = 1``."""
-    return np.minimum(threshold_psi, b_max)
+    """The burst pressure at ``eta = 1`` [psi] on a line whose burst threshold is ``b*``.
+
+    ``b*`` itself up to ``b_max`` (the burst threshold, above which the patch never
+    bursts, must lie at ``eta = 1``); above it the cap bends away from ``b*`` and tends
+    to ``(1 + CAP_BEND) b_max``: with ``x = b*/b_max`` and ``u = (x - 1) / CAP_BEND``,
+    ``cap / b_max = 1 + CAP_BEND u / sqrt(1 + u^2)``. So ``min(b*, b_max) <= cap <= b*``:
+    ``eta`` in [0, 1] covers every burst pressure of the table below the threshold,
+    and the cap has continuous first and second derivatives in ``b*``.
+
+    Why smooth: the cap was ``min(b*, b_max)``, whose kink where ``b*`` passes ``b_max``
+    made ``burst = eta * cap`` at a fixed ``eta``, and with it T1 and N, kink across the
+    (R, S, k) lines there; a cubic across the kink rang. Measured (3,000 random useful
+    bags, table alone): where 8 <= b* < 12.5 psi, 9.1 % of them were off by more than
+    the tolerance (T1 p99 0.026), 0 % with the smooth cap (README, "Lookup accuracy and
+    speed").
+
+    Parameters
+    ----------
+    threshold_psi : float
+        The line's burst threshold ``b*`` [psi].
+    b_max : float
+        The grid's largest burst pressure [psi]; 0 for a grid without a patch (the cap
+        is then 0).
+
+    Returns
+    -------
+    float
+    """
+    if not b_max > 0.0:
+        return 0.0
+    x = threshold_psi / b_max
+    if x <= 1.0:
+        return threshold_psi
+    u = (x - 1.0) / CAP_BEND
+    bend = 1.0 if u > 1e150 else u / math.sqrt(1.0 + u * u)
+    return (1.0 + CAP_BEND * bend) * b_max
+
+
+@njit(cache=True)
+def _burst_caps(threshold_psi, b_max, out):
+    for i in range(threshold_psi.size):
+        out[i] = burst_cap(threshold_psi[i], b_max)
+
+
+def burst_caps(threshold_psi: np.ndarray, b_max: float) -> np.ndarray:
+    """:func:`burst_cap` of many lines [psi]: the same compiled arithmetic, the same bits.
+
+    Parameters
+    ----------
+    threshold_psi : array_like
+        Burst thresholds ``b*`` [psi].
+    b_max : float
+        The grid's largest burst pressure [psi].
+
+    Returns
+    -------
+    ndarray of float64, the shape of ``threshold_psi``
+    """
+    t = np.ascontiguousarray(threshold_psi, dtype=np.float64)
+    out = np.empty(t.size)
+    _burst_caps(t.ravel(), float(b_max), out)
+    return out.reshape(t.shape)
 
 
 @njit(cache=True)
 def eta_of(burst_psi, cap):
-    """Burst coordinate ``eta = burst / min(b*, b_max)`` [-] (0 for no patch)."""
+    """Burst coordinate ``eta = burst / cap`` [-] (0 for no patch; :func:`burst_cap`)."""
     return burst_psi / cap if burst_psi > 0.0 else 0.0
 
 
@@ -235,11 +304,10 @@ def burst_of(eta, cap):
 
 
 def line_bursts(eta_b_max: np.ndarray, threshold_psi: np.ndarray, b_max: float) -> np.ndarray:
-    """Burst pressures [psi] of the build's lines: ``eta * min(b*, b_max)`` again.
+    """Burst pressures [psi] of the build's lines: ``eta * cap`` (:func:`burst_cap`).
 
-    Written as ``(eta b_max) min(b* / b_max, 1)``, the order of operations the stored
-    table's landed-side lines were solved in (:func:`burst_of` rounds differently in
-    the last bit).
+    Written as ``(eta b_max) (cap / b_max)`` from the grid's line points, ``eta b_max``
+    (:func:`burst_of` may round differently in the last bit).
 
     Parameters
     ----------
@@ -254,5 +322,5 @@ def line_bursts(eta_b_max: np.ndarray, threshold_psi: np.ndarray, b_max: float) 
     -------
     ndarray
     """
-    scale = np.minimum(threshold_psi / b_max, 1.0) if b_max > 0 else 1.0
+    scale = burst_caps(threshold_psi, b_max) / b_max if b_max > 0 else 1.0
     return eta_b_max * scale

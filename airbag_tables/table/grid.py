@@ -371,7 +371,7 @@ class Grid:
 
     @property
     def eta(self) -> np.ndarray:
-        """Nodes of the lookup table's burst coordinate ``eta = burst / min(b*, b_max)``.
+        """Nodes of the lookup table's burst coordinate ``eta = burst / cap(b*)``.
 
         ``b*`` is the largest burst pressure that still bursts at that (R, S, k) and
         ``b_max`` the grid's largest burst pressure. By default the nodes are the burst

@@ -18,8 +18,10 @@ from typing import Any
 
 import numpy as np
 
-#: Version of the table layout; bump when variables, dimensions or meanings change.
-SCHEMA_VERSION: int = 5
+#: Version of the table layout; bump when variables, dimensions or meanings change (6:
+#: the burst coordinate ``eta`` over a smooth cap, :func:`.coords.burst_cap`; 5 over
+#: ``min(b*, b_max)``).
+SCHEMA_VERSION: int = 6
 
 #: Dimensions of the grid cubes.
 GRID_DIMS: tuple[str, ...] = ("Q", "R", "S", "k", "burst_psi")
