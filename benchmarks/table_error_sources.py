@@ -90,9 +90,8 @@ def by_axis(tables: Tables, n: int, rng: np.random.Generator) -> None:
                 rng.uniform(nd[0], nd[-1], n) if ax == free else nd[rng.integers(0, len(nd), n)]
             )
         pts = bags_at(tables, W)
-        lo, hi = tables.range("Q")
-        with np.errstate(invalid="ignore"):
-            keep = np.isfinite(pts["Q"]) & (pts["Q"] >= lo) & (pts["Q"] <= hi)
+        with np.errstate(invalid="ignore"):  # burst beyond b_max too: the cap bends above it
+            keep = np.isfinite(pts["Q"]) & tables.inside(pts)
         pts = {a: v[keep] for a, v in pts.items()}
         sol = solve_many(*(pts[a] for a in AXES))
         region = in_region(sol, "landed")
