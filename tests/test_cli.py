@@ -250,6 +250,31 @@ def test_export_xlsx_round_trip(tmp_path) -> None:
             assert row[5] == pytest.approx(v, rel=1e-8)
 
 
+def test_a_workbook_keeps_text_blanks_non_numbers_and_is_written_whole(tmp_path) -> None:
+    openpyxl = pytest.importorskip("openpyxl")
+    from airbag_tables.output.exports import _write_xlsx
+
+    path = tmp_path / "w.xlsx"
+    long = "S1.2345 k0.125 b10 and a long tail"
+    rows = [["=1+1", "http://x", 2.5, float("nan"), np.float32("inf"), None, "3"]]
+    _write_xlsx(path, [(long, rows), (long, [[1.0]])])
+    wb = openpyxl.load_workbook(path, read_only=True)
+    assert [len(n) for n in wb.sheetnames] == [31, 31]  # the format's limit, made unique
+    assert wb.sheetnames[0] != wb.sheetnames[1]
+    (row,) = wb[wb.sheetnames[0]].iter_rows(values_only=True)
+    assert row == ("=1+1", "http://x", 2.5, None, None, None, "3")  # text stays text
+    before = path.read_bytes()
+
+    def failing():
+        yield "ok", [[1.0]]
+        raise RuntimeError("interrupted")
+
+    with pytest.raises(RuntimeError, match="interrupted"):
+        _write_xlsx(path, failing())
+    assert path.read_bytes() == before  # an interrupted export leaves the old workbook
+    assert [p.name for p in tmp_path.iterdir()] == ["w.xlsx"]  # and no partial file
+
+
 def test_export_rejects_a_value_not_in_the_table(tmp_path, capsys) -> None:
     assert main(["export", "--out", str(tmp_path / "x"), "--k", "0.3"]) == 2
     assert "`k` = 0.3 is not a table value" in capsys.readouterr().err

@@ -100,8 +100,8 @@ def test_lookup_accuracy_against_direct_solves(default_errors) -> None:
     for name in ("N", "sigma", "T1"):
         assert np.percentile(err[name], 99) <= tol[name], name
     solved = err["source"][err["valid"]] == Source.SOLVED
-    # README: 23 % of useful bags are solved (34 % when every cell the interpolation
-    # alone is rough in was solved, before the re-check)
+    # README: 17 % of useful bags are solved (23 % before the smooth burst cap, 34 %
+    # when every cell the interpolation alone is rough in was solved, before the re-check)
     assert 0.1 < solved.mean() < 0.35
 
 
@@ -118,7 +118,7 @@ def test_interpolated_points_alone_meet_the_tolerance(default_errors) -> None:
 def test_table_only_lookup_accuracy(tables) -> None:
     # The same measurement without the refinement. Measured (README, an early release):
     # medians 0.02 % in N, 0.0001 in sigma, 0.0005 in T1; p99 3.3 %, 0.053, 0.033 over
-    # all S (this release: 0.79 %, 0.014, 0.024). These bounds are that early
+    # all S (this release: 0.78 %, 0.015, 0.018). These bounds are that early
     # measurement with a margin for the smaller sample, so a worse table or
     # interpolator fails here; and the cells it marks rough hold most of the tail.
     err = _measure(tables, 300, seed=5, refine=False)
@@ -226,7 +226,7 @@ def test_cell_grades_are_the_midpoint_errors(tables, plain) -> None:
         bags = {a: points[a][rows] for a in AXES}
         if not (g < 250 and np.all(np.isfinite(bags["Q"]))):
             continue
-        if np.any(bags["Q"] < tables.range("Q")[0]):
+        if not np.all(tables.inside(bags)):  # Q, or a face point's burst, beyond the table
             continue
         look = plain.lookup(*(bags[a] for a in AXES), refine=False)
         ratio = []

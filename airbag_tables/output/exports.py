@@ -10,9 +10,11 @@ Two layouts, both with the units and provenance of the table:
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import json
 import math
+import os
 import shutil
 import tempfile
 from collections.abc import Iterable, Iterator
@@ -148,16 +150,17 @@ def export_tables(
                 csv.writer(fh).writerows(_chart_blocks(ds, S, kk, b))
             written.append(path)
         return written
-    sheets = [
-        ("about", [["field", "value"], *map(list, _provenance(tables))]),
-        ("cells", _cells_rows(header, ds)),
-        *(
-            (f"S{S:.4g} k{kk:g} b{b:g}", map(_cells, _chart_blocks(ds, S, kk, b)))
-            for S, kk, b in _combos(ds)
-        ),
-    ]
-    _write_xlsx(out, sheets)
+    _write_xlsx(out, _table_sheets(tables, header, ds))
     return [out]
+
+
+def _table_sheets(tables: Tables, header: list[str], ds: Any) -> Iterator[tuple[str, Any]]:
+    """The workbook's sheets, one at a time (a chart sheet's rows are made as it is
+    written)."""
+    yield "about", [["field", "value"], *map(list, _provenance(tables))]
+    yield "cells", _cells_rows(header, ds)
+    for S, kk, b in _combos(ds):
+        yield f"S{S:.4g} k{kk:g} b{b:g}", map(_cells, _chart_blocks(ds, S, kk, b))
 
 
 def _cells_rows(header: list[str], ds: Any) -> Iterator[list[Any]]:
@@ -177,26 +180,64 @@ def _cells(row: list[str]) -> list[Any]:
     return out
 
 
+#: Rows of an xlsx sheet (the format's limit).
+_XLSX_ROWS: int = 1_048_576
+
+
 def _write_xlsx(out: Path, sheets: Iterable[tuple[str, Iterable[list[Any]]]]) -> None:
     """Write ``sheets`` (name, rows) as one workbook, row by row (xlsxwriter's constant
-    memory mode: each row goes to disk as it is written). A NaN or infinite number is
-    left blank, as the CSV files leave it empty. (xlsxwriter here, not openpyxl: the
-    default exports' two workbooks took 2.6-2.8x less time, measured on their rows.)"""
+    memory mode: each row goes to disk as it is written), into a temporary file renamed
+    over ``out`` only when complete. A NaN or infinite number is left blank, as the CSV
+    files leave it empty; text stays text (no formulas, no links). A sheet name cut to
+    the format's 31 characters that repeats an earlier one gets a number. (xlsxwriter
+    here, not openpyxl: the default exports' two workbooks took 2.6-2.8x less time,
+    measured on their rows.)
+
+    Raises
+    ------
+    ValueError
+        If a sheet has more rows than the format holds.
+    """
     import xlsxwriter
 
     out.parent.mkdir(parents=True, exist_ok=True)
-    wb = xlsxwriter.Workbook(str(out), {"constant_memory": True})
+    fd, tmp = tempfile.mkstemp(dir=out.parent, prefix=f".{out.name}.", suffix=".partial")
+    os.close(fd)
+    options = {"constant_memory": True, "strings_to_formulas": False, "strings_to_urls": False}
+    wb = xlsxwriter.Workbook(tmp, options)
     try:
+        names: set[str] = set()
         for name, rows in sheets:
-            ws = wb.add_worksheet(name[:31])
+            unique, n = name[:31], 1
+            while unique.lower() in names:
+                n += 1
+                unique = f"{name[: 31 - len(str(n)) - 1]}~{n}"
+            names.add(unique.lower())
+            ws = wb.add_worksheet(unique)
             for i, row in enumerate(rows):
+                if i >= _XLSX_ROWS:
+                    msg = f"sheet {unique!r} has more than {_XLSX_ROWS} rows, the xlsx limit"
+                    raise ValueError(msg)
                 ws.write_row(i, 0, [_blank_non_finite(v) for v in row])
-    finally:
         wb.close()
+        os.chmod(tmp, 0o666 & ~_umask())
+        os.replace(tmp, out)
+    except BaseException:
+        with contextlib.suppress(Exception):
+            wb.close()
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
 
 
 def _blank_non_finite(v: Any) -> Any:
-    return None if isinstance(v, float) and not math.isfinite(v) else v
+    return None if isinstance(v, float | np.floating) and not math.isfinite(v) else v
 
 
 def default_exports_path(table_path: str | Path) -> Path:

@@ -75,7 +75,8 @@ def cell_midpoints(tables: Tables) -> tuple[np.ndarray, dict[str, np.ndarray], n
         appears once more for each face point).
     points : dict of str to ndarray
         ``Q``, ``R``, ``S``, ``k``, ``burst_psi`` of the check points, [-] and [psi];
-        Q is NaN where the table has no bounce line there.
+        Q is NaN where the table has no bounce line there; the burst pressure may lie
+        above the table's largest (:func:`.coords.burst_cap`).
     faces : ndarray of bool, shape (m, 2)
         Whether each point lies on its cell's first-node face along k and along eta
         (both: their edge; neither: the cell's midpoint).
@@ -178,7 +179,8 @@ def bags_at(tables: Tables, W: np.ndarray) -> dict[str, np.ndarray]:
     Returns
     -------
     dict of str to ndarray
-        ``Q``, ``R``, ``S``, ``k``, ``burst_psi`` [-], [psi]; Q is NaN where the table
+        ``Q``, ``R``, ``S``, ``k``, ``burst_psi`` [-], [psi] (the burst pressure may lie
+        above the table's largest: :func:`.coords.burst_cap`); Q is NaN where the table
         has no bounce line there.
     """
     st = tables.stages
@@ -257,10 +259,11 @@ def regrade_cells(
     table as a lookup serves it at their re-check points (the largest of a cell's).
 
     The points are graded as the midpoints are: one outside the table (no bounce line
-    there, or Q beyond the table's range) fails its cell, as a midpoint outside does,
-    unless it lies on a face. That is the cautious side: the cell is solved by a
-    lookup. (Not counting such points instead frees 206 of the default table's
-    220,218 rough cells and changes 631 grades in all: measured, not taken.)
+    there, Q beyond the table's range, or a burst pressure above its largest, where the
+    burst cap bends beyond it: :func:`.coords.burst_cap`) fails its cell, as a midpoint
+    outside does, unless it lies on a face. That is the cautious side: the cell is solved by a
+    lookup. (Not counting such points instead freed 206 of the 220,218 rough cells of
+    the default table of schema 5 and changed 631 grades in all: measured, not taken.)
 
     Parameters
     ----------
@@ -383,7 +386,10 @@ class CellCheck:
         when the midpoints have none."""
         rnd = len(self._rounds) - 1
         p = self._rounds[rnd].points
-        todo = np.flatnonzero(np.isfinite(p["Q"]) & np.isfinite(p["burst_psi"]))
+        # a point outside the table (no bounce line, Q beyond its range, or a burst
+        # above its largest where the cap bends beyond it) is graded without a solve
+        with np.errstate(invalid="ignore"):
+            todo = np.flatnonzero(np.isfinite(p["Q"]) & self.tables.inside(p))
         if todo.size:
             for c in np.array_split(todo, -(-todo.size // CHECK_POINTS)):
                 self._missing.add(len(self.chunks))

@@ -15,7 +15,8 @@
 
 The maps use only +, -, *, /, min and sqrt (rounded exactly), so the compiled forms
 (called from the lookup kernels) and the same functions called on numpy arrays give the
-same bits; the cap is one compiled function for both.
+same bits; the cap is one compiled scalar function, which :func:`burst_caps` applies to
+arrays.
 """
 
 from __future__ import annotations
@@ -254,6 +255,7 @@ def burst_cap(threshold_psi, b_max):
     Returns
     -------
     float
+        The cap [psi]; a scalar (many lines: :func:`burst_caps`).
     """
     if not b_max > 0.0:
         return 0.0
@@ -285,16 +287,16 @@ def burst_caps(threshold_psi: np.ndarray, b_max: float) -> np.ndarray:
     -------
     ndarray of float64, the shape of ``threshold_psi``
     """
-    t = np.ascontiguousarray(threshold_psi, dtype=np.float64)
+    t = np.asarray(threshold_psi, dtype=np.float64)
     out = np.empty(t.size)
-    _burst_caps(t.ravel(), float(b_max), out)
+    _burst_caps(np.ascontiguousarray(t.ravel()), float(b_max), out)
     return out.reshape(t.shape)
 
 
 @njit(cache=True)
 def eta_of(burst_psi, cap):
     """Burst coordinate ``eta = burst / cap`` [-] (0 for no patch; :func:`burst_cap`)."""
-    return burst_psi / cap if burst_psi > 0.0 else 0.0
+    return burst_psi / cap if burst_psi > 0.0 and cap > 0.0 else 0.0
 
 
 @njit(cache=True)

@@ -307,6 +307,8 @@ def _pipeline_range(
     ``surplus`` their ``lookup_surplus``, from which the point's correction is built
     (:func:`.surplus.correction`, from the cells around it) and added to its values
     (:func:`.coords.shift_smooth_row`), but not with ``span_given``.
+    The point's burst coordinate is ``eta = burst / cap`` over the line's burst cap
+    (:func:`.coords.burst_cap`, smooth above the grid's largest burst pressure).
     ``lines``: :func:`.coords.lines_log_bounce` of every (R, S, k, eta) line,
     :func:`.per_line.mixed_blocks` and :func:`.per_line.xi_stencils` of the xi nodes.
     With ``per_line`` a point whose stencil mixes kinds of line is read line by line
