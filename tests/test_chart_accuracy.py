@@ -29,6 +29,10 @@ from airbag_tables.output.charts import data_chart_values
 #: extensible-fabric and 5 psi patch charts at an off-node loading.
 PLANES = [(7.26, 0.0, 0.0), (2.2, 0.0, 0.0), (10.0, 0.0, 0.0), (25.0, 0.0, 0.0),
           (7.26, 0.25, 0.0), (4.1, 0.0, 5.0)]  # fmt: skip
+#: A strong patch on extensible fabric: known to miss the tolerance in N (measured: p99
+#: 0.74 %, max 2.20 %; within twice the tolerance at p99). Strict: it fails the suite
+#: when it starts to pass, so that the mark comes off.
+STRONG_PATCH = (6.3, 0.25, 9.0)
 
 
 @pytest.fixture(scope="module")
@@ -58,7 +62,16 @@ def _chart_errors(tables, S: float, k: float, burst_psi: float) -> dict[str, np.
     }
 
 
-@pytest.mark.parametrize(("S", "k", "burst_psi"), PLANES)
+@pytest.mark.parametrize(
+    ("S", "k", "burst_psi"),
+    [
+        *PLANES,
+        pytest.param(
+            *STRONG_PATCH,
+            marks=pytest.mark.xfail(strict=True, reason="N p99 0.74 %, max 2.2 % (README)"),
+        ),
+    ],
+)
 def test_data_chart_values_meet_the_tolerance(tables, S, k, burst_psi) -> None:
     for name, e in _chart_errors(tables, S, k, burst_psi).items():
         tol = LOOKUP_TOLERANCE[name]
@@ -66,7 +79,7 @@ def test_data_chart_values_meet_the_tolerance(tables, S, k, burst_psi) -> None:
         assert e.max() <= 2 * tol, (name, e.max())
 
 
-@pytest.mark.parametrize(("S", "k", "burst_psi"), PLANES)
+@pytest.mark.parametrize(("S", "k", "burst_psi"), [*PLANES, STRONG_PATCH])
 def test_data_chart_values_within_twice_the_tolerance(tables, S, k, burst_psi) -> None:
     for name, e in _chart_errors(tables, S, k, burst_psi).items():
         tol = LOOKUP_TOLERANCE[name]
