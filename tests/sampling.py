@@ -90,9 +90,8 @@ def lookup_coordinates(tables, pts: dict[str, np.ndarray]) -> np.ndarray:
     n = pts["Q"].size
     V = np.stack([np.zeros(n), np.log(pts["R"]), np.log(pts["S"]), pts["k"], np.zeros(n)], -1)
     out, src = np.empty((n, 1)), np.empty(n, dtype=np.int8)
-    bt, qb = st.burst_threshold, st.bounce_line
-    _stage_parallel(bt[0], bt[1], *bt[2], V, out, src)
-    cap = burst_caps(np.exp(out[:, 0]), st.b_max)
+    qb = st.bounce_line
+    cap = burst_caps(burst_thresholds(tables, pts), st.b_max)
     with np.errstate(invalid="ignore", divide="ignore"):
         V[:, 4] = np.where(pts["burst_psi"] > 0, pts["burst_psi"] / cap, 0.0)
     eta = V[:, 4].copy()

@@ -14,7 +14,6 @@ import contextlib
 import csv
 import json
 import math
-import os
 import shutil
 import tempfile
 from collections.abc import Iterable, Iterator
@@ -23,6 +22,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..core.files import replaced_atomically
 from ..core.glossary import variable_attrs
 from ..solver import Status
 from ..table.grid import AXES
@@ -201,39 +201,28 @@ def _write_xlsx(out: Path, sheets: Iterable[tuple[str, Iterable[list[Any]]]]) ->
     import xlsxwriter
 
     out.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=out.parent, prefix=f".{out.name}.", suffix=".partial")
-    os.close(fd)
     options = {"constant_memory": True, "strings_to_formulas": False, "strings_to_urls": False}
-    wb = xlsxwriter.Workbook(tmp, options)
-    try:
-        names: set[str] = set()
-        for name, rows in sheets:
-            unique, n = name[:31], 1
-            while unique.lower() in names:
-                n += 1
-                unique = f"{name[: 31 - len(str(n)) - 1]}~{n}"
-            names.add(unique.lower())
-            ws = wb.add_worksheet(unique)
-            for i, row in enumerate(rows):
-                if i >= _XLSX_ROWS:
-                    msg = f"sheet {unique!r} has more than {_XLSX_ROWS} rows, the xlsx limit"
-                    raise ValueError(msg)
-                ws.write_row(i, 0, [_blank_non_finite(v) for v in row])
+    with replaced_atomically(out) as tmp:
+        wb = xlsxwriter.Workbook(tmp, options)
+        try:
+            names: set[str] = set()
+            for name, rows in sheets:
+                unique, n = name[:31], 1
+                while unique.lower() in names:
+                    n += 1
+                    unique = f"{name[: 31 - len(str(n)) - 1]}~{n}"
+                names.add(unique.lower())
+                ws = wb.add_worksheet(unique)
+                for i, row in enumerate(rows):
+                    if i >= _XLSX_ROWS:
+                        msg = f"sheet {unique!r} has more than {_XLSX_ROWS} rows, the xlsx limit"
+                        raise ValueError(msg)
+                    ws.write_row(i, 0, [_blank_non_finite(v) for v in row])
+        except BaseException:
+            with contextlib.suppress(Exception):
+                wb.close()  # its own temporary files; the workbook is then removed
+            raise
         wb.close()
-        os.chmod(tmp, 0o666 & ~_umask())
-        os.replace(tmp, out)
-    except BaseException:
-        with contextlib.suppress(Exception):
-            wb.close()
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
 
 
 def _blank_non_finite(v: Any) -> Any:

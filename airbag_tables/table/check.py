@@ -292,9 +292,8 @@ def _point_grades(
     """The grade of each check point (``GRADE_FAILED`` where the lookup fails there), the
     points looked up, which of those both land in one stroke, and the lookups."""
     g = np.full(len(faces), GRADE_FAILED, dtype=np.uint8)
-    with np.errstate(invalid="ignore"):
-        arrays = {a: np.asarray(points[a], dtype=np.float64) for a in AXES}
-        inside = np.isfinite(arrays["Q"]) & tables.inside(arrays)
+    arrays = {a: np.asarray(points[a], dtype=np.float64) for a in AXES}
+    inside = _reached(tables, arrays)
     idx = np.flatnonzero(inside)
     look = tables.lookup(*(arrays[a][idx] for a in AXES), refine=False)
     one_stroke = np.asarray(solved["status"])[idx] == Status.LANDED
@@ -316,6 +315,14 @@ def _point_grades(
     # where no lookup lands: it does not count (a midpoint's, as before, fails the cell)
     g[faces.any(axis=1) & ~inside] = 0
     return g, idx, both, look
+
+
+def _reached(tables: Tables, points: dict[str, np.ndarray]) -> np.ndarray:
+    """Where check points lie inside the table, where a lookup reaches them: a bounce
+    line there, and Q, the burst pressure (above the largest where the burst cap bends
+    beyond it) and the rest in range. Only these are solved and graded by their error."""
+    with np.errstate(invalid="ignore"):
+        return np.isfinite(points["Q"]) & tables.inside(points)
 
 
 def _cell_max(grade: np.ndarray, cells: np.ndarray, g: np.ndarray) -> None:
@@ -386,10 +393,7 @@ class CellCheck:
         when the midpoints have none."""
         rnd = len(self._rounds) - 1
         p = self._rounds[rnd].points
-        # a point outside the table (no bounce line, Q beyond its range, or a burst
-        # above its largest where the cap bends beyond it) is graded without a solve
-        with np.errstate(invalid="ignore"):
-            todo = np.flatnonzero(np.isfinite(p["Q"]) & self.tables.inside(p))
+        todo = np.flatnonzero(_reached(self.tables, p))  # the rest is graded unsolved
         if todo.size:
             for c in np.array_split(todo, -(-todo.size // CHECK_POINTS)):
                 self._missing.add(len(self.chunks))

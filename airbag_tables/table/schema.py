@@ -10,8 +10,6 @@ from __future__ import annotations
 
 import contextlib
 import json
-import os
-import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -108,23 +106,12 @@ def encoding(grid: Any) -> dict[str, dict[str, Any]]:
 
 def write_table(ds: Any, path: Path) -> None:
     """Write a table atomically: a temporary file in the same folder, then a rename."""
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".partial")
-    os.close(fd)
-    umask = os.umask(0)  # mkstemp makes the file private (0600): a table is a data file
-    os.umask(umask)
-    os.chmod(tmp, 0o666 & ~umask)
-    try:
-        from .grid import Grid
+    from ..core.files import replaced_atomically
+    from .grid import Grid
 
-        grid = Grid.from_json(ds.attrs["grid_spec"])
+    grid = Grid.from_json(ds.attrs["grid_spec"])
+    with replaced_atomically(path) as tmp:
         ds.to_netcdf(tmp, engine="h5netcdf", encoding=encoding(grid), invalid_netcdf=False)
-        with open(tmp, "rb") as fh:
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
 
 
 class TableError(Exception):
