@@ -186,6 +186,40 @@ def test_where_the_burst_threshold_passes_b_max_the_table_alone_is_accurate(tabl
         assert e.max() <= 2 * tol[name], (name, e.max())
 
 
+def test_at_the_top_of_the_burst_axis_the_lookup_is_graded_as_just_under_it(tables) -> None:
+    # On lines whose burst threshold lies above 10 psi, the table's largest burst
+    # pressure lies inside a cell along eta. Checked at points above 10 psi, outside the
+    # table, such a cell failed and a lookup solved every query in it: 95 % of the
+    # one-stroke landings of this plane at exactly 10 psi, against 11 % at 9.7 psi. The
+    # check now takes such points in the cell's part under 10 psi. The points not solved
+    # are within the tolerance of direct solves (p99; max within twice it).
+    q, r = np.meshgrid(np.geomspace(0.3, 4.0, 40), np.geomspace(0.05, 0.5, 40))
+    q, r = q.ravel(), r.ravel()
+    b_max = DEFAULT_GRID.axis("burst_psi").values[-1]
+    share = {}
+    for burst in (0.97 * b_max, b_max):
+        look = tables.lookup(q, r, 13.3, 0.0, burst, refine=False)
+        with np.errstate(invalid="ignore"):
+            drawn = look.valid & (look.N >= 3.0) & (look.N <= 25.0)
+        assert drawn.sum() > 400
+        share[burst] = np.mean(look.source[drawn] == Source.ROUGH)
+    assert share[b_max] < 0.3, share
+    assert share[b_max] < share[0.97 * b_max] + 0.15, share
+    served = drawn & (look.source != Source.ROUGH)
+    sol = solve_many(q[served], r[served], 13.3, 0.0, b_max)
+    ok = sol.status == Status.LANDED
+    assert ok.mean() > 0.9
+    tol = LOOKUP_TOLERANCE
+    err = {
+        "N": np.abs(look.N[served] / sol.N - 1)[ok],
+        "sigma": np.abs(look.sigma[served] - sol.sigma)[ok],
+        "T1": np.abs(look.T1[served] - sol.T1)[ok],
+    }
+    for name, e in err.items():
+        assert np.percentile(e, 99) <= tol[name], (name, np.percentile(e, 99))
+        assert e.max() <= 2 * tol[name], (name, e.max())
+
+
 @pytest.fixture(scope="module")
 def plain(tables):
     """The shipped table without the check points' surplus: its interpolation alone,
@@ -275,12 +309,28 @@ def _recheck_coordinates(tables, cell: np.ndarray) -> np.ndarray:
     return np.array(out)
 
 
+def _under_the_top_burst(tables, cell: np.ndarray, W: np.ndarray, bags: dict, bags_at) -> dict:
+    """The bags at points ``W`` of ``cell``, a point whose burst pressure lies above
+    the table's largest (where the line's cap bends beyond it) taken instead at the same
+    fraction of the way along eta through the cell's part under it, where there is one."""
+    nd = tables.stages.landed[2][4]
+    lo, hi = nd[cell[4]], nd[cell[4] + 1]
+    V = W.copy()
+    for i in np.flatnonzero(bags["burst_psi"] > tables.stages.b_max):
+        eta_top = min(hi, W[i, 4] * tables.stages.b_max / bags["burst_psi"][i] * (1 - 1e-12))
+        if eta_top > lo:
+            V[i, 4] = lo + (W[i, 4] - lo) / (hi - lo) * (eta_top - lo)
+    return bags_at(tables, V)
+
+
 def test_rechecked_cells_are_graded_by_the_served_table(tables) -> None:
     # A cell the interpolation alone is rough in was solved again at two re-check
     # points; its lookup grade is the error there of the table as a lookup serves it
-    # (the surplus added), against independent solves here. A re-check point outside
-    # the table fails its cell (255), as a midpoint outside does, unless it lies on a
-    # face. Every cell not re-checked keeps its interpolation grade.
+    # (the surplus added), against independent solves here. A re-check point above the
+    # table's largest burst pressure is taken at the same fraction of the cell's part
+    # under it. A re-check point outside the table fails its cell (255), as a midpoint
+    # outside does, unless it lies on a face. Every cell not re-checked keeps its
+    # interpolation grade.
     from airbag_tables.table.check import bags_at
     from airbag_tables.table.interpolation import ROUGH_GRADE
 
@@ -298,7 +348,7 @@ def test_rechecked_cells_are_graded_by_the_served_table(tables) -> None:
         if graded >= 150 and outside >= 3:
             break
         W = _recheck_coordinates(tables, cell)
-        bags = bags_at(tables, W)
+        bags = _under_the_top_burst(tables, cell, W, bags_at(tables, W), bags_at)
         with np.errstate(invalid="ignore"):
             inside = np.isfinite(bags["Q"]) & tables.inside(bags)
         g = grade[tuple(cell)]

@@ -75,8 +75,9 @@ def cell_midpoints(tables: Tables) -> tuple[np.ndarray, dict[str, np.ndarray], n
         appears once more for each face point).
     points : dict of str to ndarray
         ``Q``, ``R``, ``S``, ``k``, ``burst_psi`` of the check points, [-] and [psi];
-        Q is NaN where the table has no bounce line there; the burst pressure may lie
-        above the table's largest (:func:`.coords.burst_cap`).
+        Q is NaN where the table has no bounce line there; the burst pressure lies
+        above the table's largest only in cells wholly above it (elsewhere such a point
+        is moved under it along eta: ``moved``, bool; :func:`_under_burst_top`).
     faces : ndarray of bool, shape (m, 2)
         Whether each point lies on its cell's first-node face along k and along eta
         (both: their edge; neither: the cell's midpoint).
@@ -161,8 +162,43 @@ def _with_faces(
             flags = np.zeros((int(sel.sum()), len(FACE_AXES)), dtype=bool)
             flags[:, [FACE_AXES.index(ax) for ax in faces]] = True
             flags_all.append(flags)
-    points = bags_at(tables, np.concatenate(W_all))
-    return np.concatenate(cells_all), points, np.concatenate(flags_all)
+    cells_all, W = np.concatenate(cells_all), np.concatenate(W_all)
+    return cells_all, _under_burst_top(tables, cells_all, W), np.concatenate(flags_all)
+
+
+def _under_burst_top(tables: Tables, cells: np.ndarray, W: np.ndarray) -> dict[str, np.ndarray]:
+    """The bags at points ``W`` of cells ``cells`` (:func:`bags_at`), each point whose
+    burst pressure lies above the table's largest moved along eta to the same fraction
+    of its cell's part under it, and which were (``moved``).
+
+    Where a line's burst threshold lies above the table's largest burst pressure, its
+    cap bends beyond it (:func:`.coords.burst_cap`), and the top of the burst axis, 10
+    psi, lies inside a cell along eta. Checked at points above 10 psi, outside the
+    table, such a cell failed (255), and a lookup solved every query in it: at exactly
+    10 psi, 95 % of a data chart's landings at S = 13.3 (schema 6's first table, a 60 x
+    60 (Q, R) plane; 18 % with the points moved). A cell wholly above 10 psi, which no
+    lookup reaches, keeps its points and fails. A moved point is not where the surplus
+    forms put a check point (:mod:`.surplus`): it is graded, but no surplus is filed
+    for it.
+    """
+    points = bags_at(tables, W)
+    eta_nodes, b_max = tables.stages.landed[2][4], tables.stages.b_max
+    moved = np.zeros(len(W), dtype=bool)
+    with np.errstate(invalid="ignore"):
+        over = np.flatnonzero(points["burst_psi"] > b_max)
+    if over.size and len(eta_nodes) > 1:
+        lo, hi = eta_nodes[cells[over, 4]], eta_nodes[cells[over, 4] + 1]
+        cap = points["burst_psi"][over] / W[over, 4]
+        top = np.minimum(hi, b_max / cap * (1.0 - 1e-12))  # eta at b_max, inside
+        reach = top > lo
+        V = W[over[reach]].copy()
+        V[:, 4] = lo[reach] + (V[:, 4] - lo[reach]) / (hi - lo)[reach] * (top - lo)[reach]
+        again = bags_at(tables, V)
+        for a in points:
+            points[a][over[reach]] = again[a]
+        moved[over[reach]] = True
+    points["moved"] = moved
+    return points
 
 
 def bags_at(tables: Tables, W: np.ndarray) -> dict[str, np.ndarray]:
@@ -241,9 +277,10 @@ def grade_cells(
     g, idx, both, look = _point_grades(tables, points, faces, solved)
     grade = np.full(tables.cell_shape, GRADE_UNCHECKED, dtype=np.uint8)
     _cell_max(grade, cells, g)
-    exact = np.stack([np.asarray(solved[v])[idx][both] for v in LOOKUP_VARS], axis=-1)
-    table = np.stack([getattr(look, v)[both] for v in LOOKUP_VARS], axis=-1)
-    surplus = surplus_array(tables.cell_shape, cells, faces, idx[both], exact, table)
+    keep = both & ~np.asarray(points["moved"])[idx]  # a moved point has no surplus
+    exact = np.stack([np.asarray(solved[v])[idx][keep] for v in LOOKUP_VARS], axis=-1)
+    table = np.stack([getattr(look, v)[keep] for v in LOOKUP_VARS], axis=-1)
+    surplus = surplus_array(tables.cell_shape, cells, faces, idx[keep], exact, table)
     return {"interpolation_grade": grade, "lookup_surplus": surplus}
 
 
@@ -258,12 +295,13 @@ def regrade_cells(
     """``lookup_grade``: ``interpolation_grade`` with the re-checked cells graded by the
     table as a lookup serves it at their re-check points (the largest of a cell's).
 
-    The points are graded as the midpoints are: one outside the table (no bounce line
-    there, Q beyond the table's range, or a burst pressure above its largest, where the
-    burst cap bends beyond it: :func:`.coords.burst_cap`) fails its cell, as a midpoint
-    outside does, unless it lies on a face. That is the cautious side: the cell is solved by a
-    lookup. (Not counting such points instead freed 206 of the 220,218 rough cells of
-    the default table of schema 5 and changed 631 grades in all: measured, not taken.)
+    The points are graded as the midpoints are (moved under the table's largest burst
+    pressure along eta where they lie above it in a cell that reaches under it:
+    :func:`_under_burst_top`): one outside the table (no bounce line there, or Q beyond
+    the table's range) fails its cell, as a midpoint outside does, unless it lies on a
+    face. That is the cautious side: the cell is solved by a lookup. (Not counting such
+    points instead freed 206 of the 220,218 rough cells of the default table of schema
+    5 and changed 631 grades in all: measured, not taken.)
 
     Parameters
     ----------
