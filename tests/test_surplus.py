@@ -31,7 +31,7 @@ def _at(sur, nodes, V):
          for nd, v in zip(nodes, V, strict=True)]
     )  # fmt: skip
     corr = np.zeros(4)
-    ok = correction(sur, nodes, lo.astype(np.int64), np.asarray(V, float), work_arrays(4), corr)
+    ok = correction(sur, nodes, lo.astype(np.int64), np.asarray(V, float), work_arrays(), corr)
     return corr if ok else np.zeros(4)
 
 

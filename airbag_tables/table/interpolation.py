@@ -348,7 +348,7 @@ def _pipeline_range(
     corr_at = np.zeros((n, nq))
     corrected_at = np.zeros(n, dtype=np.bool_)
     corr = np.zeros(nq)
-    work = work_arrays(nq)
+    work = work_arrays()
     m = 0
     line_code, line_beyond, bounce_ok, line_lqb, N_burst = 0, True, False, np.nan, 0.0
     for p in range(p0, p1):

@@ -192,7 +192,7 @@ def _add_cell(cell, kc, ec, w, beta, g, corr):
         a_m = w * g_all
     for q in range(corr.shape[0]):
         v = 0.0
-        if a_m != 0.0:
+        if have_mid:
             v += a_m * cell[kc + 1, ec + 1, q]
         if k_face:
             v += a_k * cell[0, ec + 1, q]
@@ -257,9 +257,8 @@ def correction(sur, nodes, lo, V, work, corr):
 
 
 @njit(cache=True)
-def work_arrays(nq):
-    """Work arrays of :func:`correction` (``nq``, the quantities, kept for the callers:
-    the correction needs no array of them)."""
+def work_arrays():
+    """Work arrays of :func:`correction` (per axis: bubbles, cells, weights, ...)."""
     return (
         np.empty(5),
         np.empty(5, dtype=np.int64),
