@@ -1,7 +1,8 @@
 """Cold start: each command in a fresh process, against the import baseline, in one run.
 
-Every command runs as a subprocess (best of several runs, numba's on-disk cache warm),
-and its wall time is divided by that of ``python -c "import numpy, scipy.integrate,
+Every command runs as a subprocess (best of several runs, numba's on-disk cache and the
+table's packed-array cache warm, except where a command turns the latter off), and its
+wall time is divided by that of ``python -c "import numpy, scipy.integrate,
 xarray"`` measured in the same run, so machine load cancels out of the ratio. The peak
 memory (max RSS) of each process is read from ``wait4``.
 
@@ -48,6 +49,13 @@ COMMANDS: dict[str, list[str]] = {
         "-c",
         "import airbag_tables as ab; ab.open_tables().lookup(1.2, 0.2, 12.0)",
     ],
+    # the table read and packed in every process, as on a first open (no packed cache)
+    "the same, the packed cache off": [
+        sys.executable,
+        "-c",
+        "import os; os.environ['AIRBAG_TABLES_CACHE'] = 'off'; "
+        "import airbag_tables as ab; ab.open_tables().lookup(1.2, 0.2, 12.0)",
+    ],
 }
 #: The issue's targets: seconds, or a ratio to the baseline (string "x").
 TARGETS = {
@@ -60,6 +68,7 @@ TARGETS = {
     "airbag invert": "1.5x",
     "airbag design": "2 s",
     "open_tables + one lookup (Python)": "250 MB",
+    "the same, the packed cache off": "250 MB",
 }
 
 

@@ -33,7 +33,9 @@ def best_of(fn, repeat: int) -> float:
 def main() -> None:
     t0 = time.perf_counter()
     tables = open_tables()
-    print(f"open_tables (read and pack the file): {time.perf_counter() - t0:.2f} s")
+    mapped = isinstance(tables._land[0].base, np.memmap)
+    how = "mapped from the packed cache" if mapped else "read and packed, then cached"
+    print(f"open_tables ({how}): {time.perf_counter() - t0:.3f} s")
     rng = np.random.default_rng(0)
     n = 100_000
     pts = {}

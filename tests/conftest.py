@@ -3,8 +3,11 @@
 from __future__ import annotations
 
 import csv
+import os
+import shutil
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -26,6 +29,27 @@ LONG_FILES: tuple[str, ...] = (
     "test_solver_options.py",
     "test_inversion.py",
 )
+
+
+#: The suite's own cache folder, when it made one.
+_CACHE_KEY = pytest.StashKey[str]()
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    """The packed-array cache of the tables the suite opens in a folder of its own (not
+    the user's), shared by the workers (they inherit the variable), removed at the end."""
+    from airbag_tables.table.location import CACHE_ENV_VAR
+
+    if CACHE_ENV_VAR not in os.environ:
+        folder = tempfile.mkdtemp(prefix="airbag-tables-cache-")
+        os.environ[CACHE_ENV_VAR] = folder
+        config.stash[_CACHE_KEY] = folder
+
+
+def pytest_unconfigure(config: pytest.Config) -> None:
+    folder = config.stash.get(_CACHE_KEY, None)
+    if folder is not None:
+        shutil.rmtree(folder, ignore_errors=True)
 
 
 def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:

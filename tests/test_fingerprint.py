@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import airbag_tables.table.compute as compute_module
-import airbag_tables.table.lookup as tables_module
+import airbag_tables.table.packed as packing_module
 from airbag_tables import open_tables, solve_many
 from airbag_tables.table.fingerprint import (
     SIGNIFICANT_DIGITS,
@@ -88,14 +88,14 @@ def test_a_changed_tolerance_changes_the_fingerprint(monkeypatch, probe) -> None
 def test_a_changed_interpolation_changes_the_fingerprint(monkeypatch, probe) -> None:
     # sigma interpolated as it is instead of as sigma^2 (and the square root taken
     # on the way back as before): the lookups and the cell grades move
-    original = tables_module.to_smooth
+    original = packing_module.to_smooth
 
     def linear_sigma(v):
         out = original(v)
         out[..., 1] = v[..., 1]
         return out
 
-    monkeypatch.setattr(tables_module, "to_smooth", linear_sigma)
+    monkeypatch.setattr(packing_module, "to_smooth", linear_sigma)
     changed = probe_values()
     assert digest(changed, settings()) != digest(probe, settings())
     # the table itself (solves) is unchanged: only what the lookup computes moved
@@ -106,7 +106,7 @@ def test_a_changed_interpolation_changes_the_fingerprint(monkeypatch, probe) -> 
 
 def _fingerprint_of_copy(tmp_path: Path, edit) -> str:
     """The fingerprint computed by an edited copy of the package, in a fresh process."""
-    src = Path(tables_module.__file__).resolve().parents[1]
+    src = Path(packing_module.__file__).resolve().parents[1]
     root = tmp_path / "copy"
     shutil.copytree(src, root / "airbag_tables", ignore=shutil.ignore_patterns("__pycache__"))
     edit(root / "airbag_tables")

@@ -13,6 +13,9 @@ The default table is searched in this order (the first that applies wins):
 
 ``python -m build_tables`` without ``--out`` writes the default build output, so a
 lookup finds what the last build wrote, and never writes into an installed package.
+
+The lookup's packed arrays of each table opened are kept in the per-user cache folder
+(:func:`pack_cache_dir`, :mod:`.packed`), which :data:`CACHE_ENV_VAR` moves or turns off.
 """
 
 from __future__ import annotations
@@ -24,6 +27,8 @@ from pathlib import Path
 TABLE_NAME: str = "airbag_tables.h5"
 #: Environment variable naming a table file to use by default.
 ENV_VAR: str = "AIRBAG_TABLES_FILE"
+#: Environment variable naming the folder of the packed-array cache, or ``off``.
+CACHE_ENV_VAR: str = "AIRBAG_TABLES_CACHE"
 
 _PACKAGE = Path(__file__).resolve().parents[1]  # airbag_tables/
 
@@ -97,3 +102,18 @@ def default_table() -> tuple[str, Path]:
         if path.is_file():
             return where, path
     return order[-1]
+
+
+def pack_cache_dir() -> Path | None:
+    """The folder of the lookup's packed-array cache (:mod:`.packed`), or None when off.
+
+    The folder in :data:`CACHE_ENV_VAR` when it is set (``off`` turns the cache off),
+    else ``packed/`` of the per-user cache folder (``~/.cache/airbag_tables/packed`` on
+    Linux; platformdirs' ``user_cache_dir`` elsewhere).
+    """
+    env = os.environ.get(CACHE_ENV_VAR)
+    if env:
+        return None if env.strip().lower() == "off" else Path(env).expanduser()
+    from platformdirs import user_cache_path
+
+    return user_cache_path("airbag_tables", appauthor=False) / "packed"

@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Iterator, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, NamedTuple
@@ -49,9 +49,6 @@ from .coords import (
     LOOKUP_VARS,
     axis_coordinate,
     k_map_of,
-    landed_values,
-    lines_log_bounce,
-    to_smooth,
 )
 from .grid import AXES, Grid
 from .interpolation import (
@@ -66,15 +63,14 @@ from .interpolation import (
     is_rechecked,
     is_rough,
 )
-from .location import default_table
-from .per_line import mixed_blocks, xi_stencils
+from .location import default_table, pack_cache_dir
+from .packed import load_cached, pack, store_cached
 from .schema import (
     GRADE_UNCHECKED,
     LOOKUP_LAYOUT,
     TableError,
     open_lookup_arrays,
 )
-from .surplus import surplus_shape
 
 if TYPE_CHECKING:  # the inversions import scipy.optimize: loaded on first use
     from .inversion import Candidate, Inversion
@@ -159,7 +155,7 @@ class Tables:
 
     def __init__(
         self,
-        arrays: Mapping[str, Any],
+        packed: Mapping[str, np.ndarray],
         attrs: Mapping[str, Any],
         path: Path,
         dataset: Any = None,
@@ -179,65 +175,19 @@ class Tables:
         eta_nodes = np.ascontiguousarray(self.grid.eta)
         xi_nodes = np.asarray(self.grid.xi, dtype=np.float64)
         dummy = np.zeros(1)
-
-        def stage(values: np.ndarray, *nodes: np.ndarray) -> tuple:
-            # (values[..., q], usable cells, axis nodes) as the compiled pipeline takes
-            # them: float32 (as stored) halves the memory traffic of random lookups, and
-            # an unusable cell is NaN in every quantity
-            ok = np.isfinite(values).all(axis=-1)
-            values = np.ascontiguousarray(values, dtype=np.float32)
-            values[~ok] = np.nan
-            return values, np.ascontiguousarray(ok), nodes
-
-        # stage 0: log of the burst threshold b* over (R, S_line, k), dummy first and last axes
-        lbt = np.log(np.asarray(arrays["burst_threshold_psi"], dtype=np.float64))
-        self._bt = stage(lbt[None, ..., None, None], dummy, R_nodes, S_nodes, k_nodes, dummy)
-        # stage 1: log Q of the bounce line over (R, S_line, k, eta), a dummy first axis
-        lqb = np.log(np.asarray(arrays["Q_bounce"], dtype=np.float64))
-        self._qb = stage(lqb[None, ..., None], dummy, R_nodes, S_nodes, k_nodes, eta_nodes)
-        # each line's own bounce line and the xi nodes' stencils, for the per-line
-        # read of mixed stencils
-        q_min = self.grid.axis("Q").values[0]
-        lines_lqb = lines_log_bounce(arrays["Q_bounce"], q_min)
-        mixed = mixed_blocks(lines_lqb, math.log(q_min))
-        self._lines = (lines_lqb, mixed, *xi_stencils(xi_nodes))
-        # stage 2: the landed side over (xi, R, S_line, k, eta); only one-stroke landings
-        # count. Packed one (k, eta) at a time, the file's chunk (every xi, R, S_line):
-        # the stored arrays, read from the open file chunk by chunk, and the float64
-        # intermediates are never all in memory beside the packed table (the same
-        # numbers as packing it whole)
-        status = arrays["status_landed"]
-        shape = tuple(status.shape)
-        packed = np.empty((*shape, len(LOOKUP_VARS)), dtype=np.float32)
-        ok = np.empty(shape, dtype=bool)
-        for key in _k_eta_chunks(len(shape) - 2, *shape[-2:]):
-            landed = landed_values(arrays, key)
-            landed[np.asarray(status[key]) != Status.LANDED] = np.nan
-            packed[key], ok[key], _ = stage(to_smooth(landed))
-        self._land = (packed, ok, (xi_nodes, R_nodes, S_nodes, k_nodes, eta_nodes))
-        # the checked error of every landed-side cell (a table being built has none yet)
-        # the inversion's plane, read without the surplus, by the interpolation's own
-        self._grade, self._plain_grade = (
-            np.ascontiguousarray(arrays[name], dtype=np.uint8)
-            if name in arrays
-            else np.full(self.cell_shape, GRADE_UNCHECKED, dtype=np.uint8)
-            for name in ("lookup_grade", "interpolation_grade")
-        )
-        # the interpolation's error at the check points, added back inside each cell
-        # (.surplus); read one (k, eta) check point at a time, the file's chunk. A table
-        # being built has none: a first axis of length 0
-        if "lookup_surplus" in arrays:
-            stored = arrays["lookup_surplus"]
-            expected = surplus_shape(self.cell_shape)
-            if tuple(stored.shape) != expected:  # the compiled correction does not check
-                msg = f"lookup_surplus has shape {tuple(stored.shape)}, expected {expected}"
-                raise ValueError(msg)
-            surplus = np.empty(expected, dtype=np.float32)
-            for key in _k_eta_chunks(3, *expected[3:5]):
-                surplus[key] = np.asarray(stored[key], dtype=np.float32)
-        else:
-            surplus = np.full((0, 1, 1, 1, 1, len(LOOKUP_VARS)), np.nan, dtype=np.float32)
-        self._surplus = surplus
+        # the stages as the compiled pipeline takes them (.packed): (values[..., q],
+        # usable cells, axis nodes) of the burst threshold over (R, S_line, k), the
+        # bounce line over (R, S_line, k, eta) and the landed side over (xi, R, S_line,
+        # k, eta); the lines' own bounce lines and the xi nodes' stencils (the per-line
+        # read of mixed stencils); the cell check's grades and surplus
+        self._bt = (packed["bt"], packed["bt_ok"], (dummy, R_nodes, S_nodes, k_nodes, dummy))
+        self._qb = (packed["qb"], packed["qb_ok"], (dummy, R_nodes, S_nodes, k_nodes, eta_nodes))
+        self._lines = tuple(packed[n] for n in ("lines_lqb", "mixed", "xi_index", "xi_weights"))
+        self._land = (
+            packed["land"], packed["land_ok"], (xi_nodes, R_nodes, S_nodes, k_nodes, eta_nodes)
+        )  # fmt: skip
+        self._grade, self._plain_grade = packed["grade"], packed["plain_grade"]
+        self._surplus = packed["surplus"]
         self._b_max = self.grid.axis("burst_psi").values[-1]
         self._log_sk = np.array([self.grid.axis(a).scale == "log" for a in ("S", "k")])
         self._k_map = k_map_of(self.grid)
@@ -269,7 +219,8 @@ class Tables:
         Tables
         """
         arrays = {name: dataset[name].values for name in LOOKUP_LAYOUT if name in dataset}
-        return cls(arrays, dataset.attrs, path, dataset=dataset)
+        grid = Grid.from_json(dataset.attrs["grid_spec"])
+        return cls(pack(arrays, grid), dataset.attrs, path, dataset=dataset)
 
     @property
     def dataset(self) -> Any:
@@ -577,13 +528,6 @@ class Tables:
 _ZERO_D: tuple[tuple[int, Any], ...] = tuple((j, Ellipsis) for j in range(len(LOOKUP_VARS)))
 
 
-def _k_eta_chunks(n_lead: int, n_k: int, n_eta: int) -> Iterator[tuple]:
-    """Index keys of a stored array's (k, eta) chunks, ``n_lead`` whole axes before them
-    (the landed side's and the surplus's chunks in the file)."""
-    for k_i, eta_i in np.ndindex(n_k, n_eta):
-        yield (*(slice(None),) * n_lead, k_i, eta_i)
-
-
 def _solve_flagged(
     flat: Mapping[str, np.ndarray],
     out: np.ndarray,
@@ -667,5 +611,13 @@ def open_tables(path: str | Path | None = None) -> Tables:
             raise TableError(msg)
     else:
         p = Path(path)
-    with open_lookup_arrays(p) as (arrays, attrs):  # the landed side read chunk by chunk
-        return Tables(arrays, attrs, p)
+    # the packed arrays mapped from the per-user cache when it holds this file's
+    # (.packed); else read (the landed side chunk by chunk), checked, packed, and cached
+    resolved, folder = p.resolve(), pack_cache_dir()
+    cached = load_cached(resolved, folder) if p.is_file() else None
+    if cached is not None:
+        return Tables(*cached, p)
+    with open_lookup_arrays(p) as (arrays, attrs):
+        arrays = pack(arrays, Grid.from_json(attrs["grid_spec"]))
+    store_cached(resolved, folder, arrays, attrs)
+    return Tables(arrays, attrs, p)
