@@ -1,9 +1,11 @@
 """The packed-array cache: a second open maps the same numbers, and any change to the
-table, the cache file or the code is packed afresh."""
+table, the cache file or the code is read and packed afresh."""
 
 from __future__ import annotations
 
+import os
 import shutil
+import time
 from pathlib import Path
 
 import h5py
@@ -12,7 +14,9 @@ import pytest
 
 from airbag_tables import TableError, open_tables
 from airbag_tables.table import packed
+from airbag_tables.table.grid import Grid
 from airbag_tables.table.location import CACHE_ENV_VAR, packaged_table
+from airbag_tables.table.schema import open_lookup_arrays
 
 
 @pytest.fixture
@@ -22,11 +26,22 @@ def folder(tmp_path, monkeypatch) -> Path:
     return path
 
 
+def _aged_copy(path: Path) -> Path:
+    """A copy of the shipped table, last modified a minute ago (older than the racy
+    window, so that it is cached)."""
+    shutil.copy(packaged_table(), path)
+    _age(path)
+    return path
+
+
+def _age(path: Path, seconds: float = 60.0) -> None:
+    t = time.time() - seconds
+    os.utime(path, (t, t))
+
+
 @pytest.fixture
 def copy(tmp_path) -> Path:
-    path = tmp_path / "t.h5"
-    shutil.copy(packaged_table(), path)
-    return path
+    return _aged_copy(tmp_path / "t.h5")
 
 
 def _mapped(tables) -> bool:
@@ -45,27 +60,45 @@ def _points(tables, n: int, seed: int) -> list[np.ndarray]:
     return [rng.uniform(*tables.range(a), n) for a in ("Q", "R", "S", "k", "burst_psi")]
 
 
+def _signatures() -> int:
+    """Compiled specialisations of the lookup's kernels so far."""
+    from numba.core.registry import CPUDispatcher
+
+    from airbag_tables.table import coords, interpolation, per_line, stencil, surplus
+
+    return sum(
+        len(f.signatures)
+        for m in (coords, interpolation, per_line, stencil, surplus)
+        for f in vars(m).values()
+        if isinstance(f, CPUDispatcher)
+    )
+
+
 def test_a_second_open_maps_the_same_arrays_and_lookups(copy, folder, monkeypatch) -> None:
     first = open_tables(copy)
     assert not _mapped(first)
     assert len(list(folder.glob("*.pack"))) == 1
+    pts = _points(first, 5000, seed=3)
+    want = {refine: first.lookup(*pts, refine=refine) for refine in (False, True)}
+    compiled = _signatures()
     second = open_tables(copy)
     assert _mapped(second)
     assert second.attrs == first.attrs
-    monkeypatch.setenv(CACHE_ENV_VAR, "off")
-    plain = open_tables(copy)
-    assert not _mapped(plain)
-    for a, b in zip(_arrays(second), _arrays(plain), strict=True):
+    for a, b in zip(_arrays(second), _arrays(first), strict=True):
         assert a.dtype == b.dtype
         assert a.flags.c_contiguous
         assert a.flags.writeable
         assert np.array_equal(a, b, equal_nan=True)
-    pts = _points(plain, 5000, seed=3)
     for refine in (False, True):
-        got, want = second.lookup(*pts, refine=refine), plain.lookup(*pts, refine=refine)
+        got = second.lookup(*pts, refine=refine)
         for name in ("N", "sigma", "T1", "residual_energy", "source"):
-            assert np.array_equal(getattr(got, name), getattr(want, name), equal_nan=True)
+            assert np.array_equal(getattr(got, name), getattr(want[refine], name), equal_nan=True)
         assert np.isfinite(got.N).mean() > 0.2
+    assert _signatures() == compiled  # the mapped arrays are the same types to numba
+    # the mapping outlives its file (pruned, or replaced by another process's write)
+    for file in folder.glob("*.pack"):
+        file.unlink()
+    assert np.array_equal(second.lookup(*pts).N, want[True].N, equal_nan=True)
 
 
 def test_a_changed_table_is_read_again(copy, folder) -> None:
@@ -79,10 +112,13 @@ def test_a_changed_table_is_read_again(copy, folder) -> None:
     with h5py.File(copy, "r+") as f:
         f["N_landed"][node] = 7.5
     again = open_tables(copy)
-    assert not _mapped(again)
+    assert not _mapped(again)  # and not cached: modified just now
     assert again._land[0][node][0] == np.float32(np.log(8.5))
     assert land[node][0] != again._land[0][node][0]
-    # and a chunk damaged after the table was cached is the usual TableError
+    _age(copy)
+    open_tables(copy)
+    assert open_tables(copy)._land[0][node][0] == np.float32(np.log(8.5))
+    # a chunk damaged after the table was cached is the usual TableError
     with h5py.File(copy, "r") as f:
         info = f["T1_landed"].id.get_chunk_info(17)
     with copy.open("r+b") as fh:
@@ -90,6 +126,44 @@ def test_a_changed_table_is_read_again(copy, folder) -> None:
         fh.write(b"\xff" * 64)
     with pytest.raises(TableError, match="is damaged"):
         open_tables(copy)
+
+
+def test_each_part_of_the_key_is_seen(copy, tmp_path, folder) -> None:
+    open_tables(copy)
+    assert _mapped(open_tables(copy))
+    # the same bytes and times, another inode and change time: a build's rename
+    other = tmp_path / "other.h5"
+    shutil.copy2(copy, other)
+    os.replace(other, copy)
+    assert not _mapped(open_tables(copy))
+    _age(copy)
+    open_tables(copy)
+    assert _mapped(open_tables(copy))
+    # rewritten in place with its modification time set back: the change time moves
+    st = copy.stat()
+    copy.write_bytes(copy.read_bytes())
+    os.utime(copy, ns=(st.st_atime_ns, st.st_mtime_ns))
+    assert copy.stat().st_mtime_ns == st.st_mtime_ns
+    assert not _mapped(open_tables(copy))
+
+
+def test_a_table_replaced_while_it_is_read_is_not_cached(copy, tmp_path, folder) -> None:
+    # the build's atomic rename lands between the read and the write of the cache
+    edited = _aged_copy(tmp_path / "edited.h5")
+    with h5py.File(edited, "r+") as f:
+        f.attrs["fingerprint"] = "0" * 16
+    _age(edited)
+
+    def read():
+        with open_lookup_arrays(copy) as (arrays, attrs):
+            got = packed.pack(arrays, Grid.from_json(attrs["grid_spec"])), attrs
+        os.replace(edited, copy)
+        return got
+
+    packed.cached_pack(copy, read, folder)
+    assert not list(folder.glob("*.pack"))
+    assert open_tables(copy).fingerprint == "0" * 16
+    assert _mapped(open_tables(copy))
 
 
 @pytest.mark.parametrize("damage", ["truncated", "foreign", "empty"])
@@ -110,7 +184,6 @@ def test_a_bad_cache_file_is_ignored_and_replaced(copy, folder, damage) -> None:
 def test_another_version_of_the_code_packs_afresh(copy, folder, monkeypatch) -> None:
     open_tables(copy)
     assert _mapped(open_tables(copy))
-    packed.code_digest.cache_clear()
     monkeypatch.setattr(packed, "code_digest", lambda: "another version")
     assert not _mapped(open_tables(copy))
     assert _mapped(open_tables(copy))
@@ -127,22 +200,37 @@ def test_the_cache_off_or_unwritable(copy, tmp_path, monkeypatch) -> None:
     tables = open_tables(copy)
     assert not _mapped(tables)
     assert np.isfinite(tables.lookup(1.2, 0.2, 12.0).N)
-    assert not list(tmp_path.rglob("*.partial"))
 
 
-def test_the_folder_keeps_the_newest_files_of_existing_tables(tmp_path, folder, monkeypatch):
+@pytest.mark.parametrize("error", [OSError(28, "No space left on device"), KeyboardInterrupt])
+def test_a_failed_write_leaves_no_file(copy, folder, monkeypatch, error) -> None:
+    def fail(*args):
+        raise error
+
+    monkeypatch.setattr(packed.os, "replace", fail)
+    if isinstance(error, OSError):
+        assert np.isfinite(open_tables(copy).lookup(1.2, 0.2, 12.0).N)
+    else:
+        with pytest.raises(KeyboardInterrupt):
+            open_tables(copy)
+    assert folder.is_dir()
+    assert not list(folder.iterdir())
+
+
+def test_the_folder_keeps_the_most_recently_used(tmp_path, folder, monkeypatch) -> None:
     monkeypatch.setattr(packed, "MAX_FILES", 2)
-    tables = []
-    for i in range(3):
-        path = tmp_path / f"t{i}.h5"
-        shutil.copy(packaged_table(), path)
+    tables = [_aged_copy(tmp_path / f"t{i}.h5") for i in range(4)]
+    files = []
+    for path in tables[:3]:  # every file within the grace time: all kept
         open_tables(path)
-        tables.append(path)
-    kept = {packed.cache_file(p.resolve(), folder) for p in tables[1:]}
-    assert set(folder.glob("*.pack")) == kept
-    tables[2].unlink()  # a table that is gone loses its file at the next write
-    shutil.copy(packaged_table(), tables[0])
-    open_tables(tables[0])
-    assert set(folder.glob("*.pack")) == {
-        packed.cache_file(p.resolve(), folder) for p in tables[:2]
-    }
+        files.append(max(folder.glob("*.pack"), key=lambda f: f.stat().st_mtime_ns))
+    assert set(folder.glob("*.pack")) == set(files)
+    for i, file in enumerate(files):  # used 3, 2 and 1 hours ago
+        _age(file, 3600.0 * (3 - i) + 60.0)
+    open_tables(tables[0])  # a hit: now the most recently used
+    partial = folder / "x.partial"  # left by a process killed while writing
+    partial.write_bytes(b"")
+    _age(partial, 7200.0)
+    open_tables(tables[3])  # the write prunes all but itself and the most recent
+    assert set(folder.glob("*")) == {files[0], *(set(folder.glob("*.pack")) - set(files))}
+    assert len(list(folder.glob("*.pack"))) == 2

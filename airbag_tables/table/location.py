@@ -107,13 +107,14 @@ def default_table() -> tuple[str, Path]:
 def pack_cache_dir() -> Path | None:
     """The folder of the lookup's packed-array cache (:mod:`.packed`), or None when off.
 
-    The folder in :data:`CACHE_ENV_VAR` when it is set (``off`` turns the cache off),
-    else ``packed/`` of the per-user cache folder (``~/.cache/airbag_tables/packed`` on
+    The folder in :data:`CACHE_ENV_VAR` when it is set and not blank (``off`` turns the
+    cache off; a relative path is taken from the working directory of the call), else
+    ``packed/`` of the per-user cache folder (``~/.cache/airbag_tables/packed`` on
     Linux; platformdirs' ``user_cache_dir`` elsewhere).
     """
-    env = os.environ.get(CACHE_ENV_VAR)
+    env = os.environ.get(CACHE_ENV_VAR, "").strip()
     if env:
-        return None if env.strip().lower() == "off" else Path(env).expanduser()
+        return None if env.lower() == "off" else Path(env).expanduser().resolve()
     from platformdirs import user_cache_path
 
-    return user_cache_path("airbag_tables", appauthor=False) / "packed"
+    return (user_cache_path("airbag_tables", appauthor=False) / "packed").resolve()

@@ -63,8 +63,8 @@ from .interpolation import (
     is_rechecked,
     is_rough,
 )
-from .location import default_table, pack_cache_dir
-from .packed import load_cached, pack, store_cached
+from .location import default_table
+from .packed import cached_pack, pack
 from .schema import (
     GRADE_UNCHECKED,
     LOOKUP_LAYOUT,
@@ -272,7 +272,7 @@ class Tables:
     def cell_shape(self) -> tuple[int, ...]:
         """Cells of the landed-side table along (xi, R, S_line, k, eta); an axis of one node is
         one cell."""
-        return tuple(max(len(nodes) - 1, 1) for nodes in self._land[2])
+        return self._grade.shape
 
     def __repr__(self) -> str:
         ranges = ", ".join(f"{a.name} {a.values[0]:g}..{a.values[-1]:g}" for a in self.grid.axes)
@@ -611,13 +611,10 @@ def open_tables(path: str | Path | None = None) -> Tables:
             raise TableError(msg)
     else:
         p = Path(path)
-    # the packed arrays mapped from the per-user cache when it holds this file's
-    # (.packed); else read (the landed side chunk by chunk), checked, packed, and cached
-    resolved, folder = p.resolve(), pack_cache_dir()
-    cached = load_cached(resolved, folder) if p.is_file() else None
-    if cached is not None:
-        return Tables(*cached, p)
-    with open_lookup_arrays(p) as (arrays, attrs):
-        arrays = pack(arrays, Grid.from_json(attrs["grid_spec"]))
-    store_cached(resolved, folder, arrays, attrs)
-    return Tables(arrays, attrs, p)
+
+    def read() -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+        with open_lookup_arrays(p) as (arrays, attrs):  # the landed side chunk by chunk
+            return pack(arrays, Grid.from_json(attrs["grid_spec"])), attrs
+
+    # mapped from the per-user cache when it holds this file's packed arrays (.packed)
+    return Tables(*cached_pack(p, read), p)

@@ -7,21 +7,31 @@ lines' per-line view, the cell check's grades and surplus. Packing the default t
 takes about half the time of ``open_tables`` in a fresh process (its zlib chunks
 inflated, then converted), and the packed arrays (64 MB) are the bulk of its memory.
 
-So the packed arrays of a table file are written once to the per-user cache
-(:func:`.location.pack_cache_dir`), one file per table path, and later opens map that
-file into memory (``numpy.memmap``, copy on write) instead of reading the table: the
-open then costs milliseconds, and a lookup's memory holds only the pages its stencils
-touch. The cache file is named by the table's path, and holds a key: the table file's
-size, modification and change times and inode, and a digest of this package's source
-files, so that a rebuilt or replaced table (or another version of the code) is packed
-afresh, and its file is then replaced. A cache that cannot be written (a read-only
-home) or read (truncated, foreign) is skipped: the table is read and packed as before,
-with the same numbers bit for bit.
+So :func:`cached_pack` writes the packed arrays of a table file once to the per-user
+cache (:func:`.location.pack_cache_dir`), and later opens map that file into memory
+(``numpy.memmap``, copy on write) instead of reading the table: the open then costs
+milliseconds, and a process holds only the pages its lookups touch.
+
+A cache file is named by a digest of its key (:func:`table_key`): the table's resolved
+path, size, modification and change times and inode, and a digest of this package's
+source files and numpy's version. So a rebuilt, replaced or edited table, or another
+version of the code, finds no file and is read and packed afresh; a file is never
+overwritten while another process may map it, only added beside the others, and the
+least recently used beyond :data:`MAX_FILES` are removed once unused for
+:data:`GRACE_SECONDS`. The key is taken before the table is read and again after it is
+packed, and the arrays are cached only when both agree and the table was last modified
+more than :data:`RACY_SECONDS` before (so that a later change in place gets another
+modification time even on a file system with coarse times). A cache that cannot be
+written (a read-only home) or read (truncated, foreign) is passed over: the table is
+read and packed as without it, with the same numbers bit for bit. Not seen: a table
+rewritten in place with its size and modification time set back by hand
+(``rsync --inplace --times``); ``AIRBAG_TABLES_CACHE=off`` reads every table afresh.
 
 Cache file layout (native byte order): the 8 bytes :data:`MAGIC`, a little-endian
 uint64 header length, the header (UTF-8 JSON: the key, the table's attributes and,
-per array, its name, dtype, shape and byte offset), then each array's bytes at its
-offset (a multiple of :data:`ALIGN`), up to the end of the file.
+per array, its name, dtype, shape and byte offset from the data start), then, from the
+first multiple of :data:`ALIGN` after the header, each array's bytes at its offset (a
+multiple of :data:`ALIGN`), up to the end of the file.
 """
 
 from __future__ import annotations
@@ -34,25 +44,40 @@ import math
 import os
 import sys
 import tempfile
-from collections.abc import Iterator, Mapping
+import time
+from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any, BinaryIO
 
 import numpy as np
 
 from ..solver.status import Status
 from .coords import LOOKUP_VARS, landed_values, lines_log_bounce, to_smooth
+from .location import pack_cache_dir
 from .per_line import mixed_blocks, xi_stencils
-from .schema import GRADE_UNCHECKED
+from .schema import GRADE_UNCHECKED, LOOKUP_LAYOUT, dimension_sizes
 from .surplus import surplus_shape
 
+if TYPE_CHECKING:
+    from .grid import Grid
+
+#: The arrays and attributes of a table, as :func:`pack` and the file give them.
+Packed = tuple[dict[str, np.ndarray], dict[str, Any]]
+
 #: First bytes of a cache file (the layout's version in its last byte).
-MAGIC: bytes = b"ABPACK\x00\x01"
+MAGIC: bytes = b"ABPACK\x00\x02"
+#: Bytes before the header: the magic and the header's length.
+_PREFIX: int = len(MAGIC) + 8
 #: Alignment of each array in a cache file [bytes] (a cache line; numpy needs 16).
 ALIGN: int = 64
-#: Cache files kept in the folder: a write removes those of missing or changed tables,
-#: then the oldest beyond this many (64 MB each for the default grid).
+#: Cache files kept in the folder, the most recently used (64 MB each for the default
+#: grid); the others are removed when unused for :data:`GRACE_SECONDS`.
 MAX_FILES: int = 4
+#: Time a cache file unused, or a partial one, is left alone by the pruning [s] (a
+#: process of another machine may map it, on a shared home).
+GRACE_SECONDS: float = 3600.0
+#: A table modified less than this long ago is not cached yet [s].
+RACY_SECONDS: float = 2.0
 #: The packed arrays, by name, in the order a cache file holds them.
 NAMES: tuple[str, ...] = (
     "bt", "bt_ok", "qb", "qb_ok", "lines_lqb", "mixed", "xi_index", "xi_weights",
@@ -77,7 +102,7 @@ def _k_eta_chunks(n_lead: int, n_k: int, n_eta: int) -> Iterator[tuple]:
         yield (*(slice(None),) * n_lead, k_i, eta_i)
 
 
-def pack(arrays: Mapping[str, Any], grid: Any) -> dict[str, np.ndarray]:
+def pack(arrays: Mapping[str, Any], grid: Grid) -> dict[str, np.ndarray]:
     """The lookup's arrays from a table's stored variables.
 
     Parameters
@@ -124,7 +149,7 @@ def pack(arrays: Mapping[str, Any], grid: Any) -> dict[str, np.ndarray]:
     out["land"], out["land_ok"] = land, ok
     # the checked error of every landed-side cell, and the interpolation's own (the
     # inversion's plane, read without the surplus)
-    cells = tuple(max(n - 1, 1) for n in shape)
+    cells = _shape(grid, "lookup_grade")
     for name, stored in (("grade", "lookup_grade"), ("plain_grade", "interpolation_grade")):
         out[name] = (
             np.ascontiguousarray(arrays[stored], dtype=np.uint8)
@@ -149,11 +174,42 @@ def pack(arrays: Mapping[str, Any], grid: Any) -> dict[str, np.ndarray]:
     return {name: np.ascontiguousarray(out[name]) for name in NAMES}
 
 
+def _shape(grid: Grid, variable: str) -> tuple[int, ...]:
+    """Shape of a stored variable of :data:`.schema.LOOKUP_LAYOUT` on ``grid``."""
+    sizes = dimension_sizes(grid)
+    return tuple(sizes[d] for d in LOOKUP_LAYOUT[variable])
+
+
+def _consistent(arrays: Mapping[str, np.ndarray], grid: Grid) -> bool:
+    """True when mapped arrays have the dtypes and shapes :func:`pack` gives on ``grid``
+    (so that the compiled lookup, which does not check, reads inside them)."""
+    f4, f8, i8 = np.dtype(np.float32), np.dtype(np.float64), np.dtype(np.int64)
+    b1, u1 = np.dtype(bool), np.dtype(np.uint8)
+    want = {"bt": f4, "bt_ok": b1, "qb": f4, "qb_ok": b1, "lines_lqb": f8, "mixed": b1,
+            "xi_index": i8, "xi_weights": f8, "land": f4, "land_ok": b1, "grade": u1,
+            "plain_grade": u1, "surplus": f4}  # fmt: skip
+    if any(arrays[name].dtype != dt for name, dt in want.items()):
+        return False
+    cells = _shape(grid, "lookup_grade")
+    return (
+        arrays["land_ok"].shape == _shape(grid, "status_landed")
+        and arrays["land"].shape == (*arrays["land_ok"].shape, len(LOOKUP_VARS))
+        and arrays["lines_lqb"].shape == _shape(grid, "Q_bounce")
+        and arrays["grade"].shape == arrays["plain_grade"].shape == cells
+        and arrays["surplus"].shape in (surplus_shape(cells), (0, 1, 1, 1, 1, len(LOOKUP_VARS)))
+    )
+
+
 @functools.lru_cache(maxsize=1)
 def code_digest() -> str | None:
-    """A digest of this package's source files and numpy's version: the packed arrays
-    of another version of the code are not reused. None (no cache) when the sources are
-    not files (a package imported from a zip)."""
+    """A digest of this package's source files and numpy's version.
+
+    Returns
+    -------
+    str or None
+        32 hex digits; None when the sources are not files (a package imported from a
+        zip), and then nothing is cached.
+    """
     h = hashlib.sha256(np.__version__.encode())
     package = Path(__file__).resolve().parents[1]
     sources = sorted(package.rglob("*.py"))
@@ -165,99 +221,86 @@ def code_digest() -> str | None:
     return h.hexdigest()[:32]
 
 
-def _key(table: Path) -> dict[str, Any]:
-    st = table.stat()
-    return {
-        "table": str(table),
-        "size": st.st_size,
-        "mtime_ns": st.st_mtime_ns,
-        "ctime_ns": st.st_ctime_ns,
-        "inode": st.st_ino,
-        "code": code_digest(),
-        "byteorder": sys.byteorder,
-    }
+def table_key(table: Path) -> dict[str, Any] | None:
+    """What a cache file of ``table`` is valid for (see the module's docstring).
 
+    Parameters
+    ----------
+    table : Path
+        The table file, resolved.
 
-def cache_file(table: Path, folder: Path) -> Path:
-    """The cache file of the table at ``table`` (its resolved path's digest)."""
-    return folder / f"{hashlib.sha256(str(table).encode()).hexdigest()[:24]}.pack"
-
-
-def _data_start(header_length: int) -> int:
-    """Offset of the first array in a cache file with a header of that length [bytes]."""
-    return -(-(16 + header_length) // ALIGN) * ALIGN
-
-
-def _header(f: Any) -> tuple[dict[str, Any], int] | None:
-    """The header of the open cache file ``f`` and the file's size, or None when it is
-    not one."""
+    Returns
+    -------
+    dict or None
+        None when the table cannot be stat'ed or the code has no digest.
+    """
+    code = code_digest()
     try:
-        head = f.read(16)
-        if len(head) != 16 or head[:8] != MAGIC:
+        st = table.stat()
+    except OSError:
+        return None
+    if code is None:
+        return None
+    return {
+        "table": str(table), "size": st.st_size, "mtime_ns": st.st_mtime_ns,
+        "ctime_ns": st.st_ctime_ns, "inode": st.st_ino, "code": code,
+        "byteorder": sys.byteorder,
+    }  # fmt: skip
+
+
+def cache_file(key: Mapping[str, Any], folder: Path) -> Path:
+    """The cache file of ``key`` (:func:`table_key`) in ``folder``: its digest's name.
+
+    Parameters
+    ----------
+    key : mapping
+        A table's key.
+    folder : Path
+        The cache folder.
+
+    Returns
+    -------
+    Path
+    """
+    text = json.dumps(dict(key), sort_keys=True).encode()
+    return folder / f"{hashlib.sha256(text).hexdigest()[:32]}.pack"
+
+
+def _aligned(offset: int) -> int:
+    """``offset`` rounded up to a multiple of :data:`ALIGN` [bytes]."""
+    return -(-offset // ALIGN) * ALIGN
+
+
+def _header(f: BinaryIO) -> tuple[dict[str, Any], int] | None:
+    """The header of the open cache file ``f`` with its ``data_start``, and the file's
+    size; None when it is not a cache file."""
+    try:
+        head = f.read(_PREFIX)
+        if len(head) != _PREFIX or head[: len(MAGIC)] != MAGIC:
             return None
-        length = int.from_bytes(head[8:], "little")
+        length = int.from_bytes(head[len(MAGIC) :], "little")
         header = json.loads(f.read(length))
-        header["data_start"] = _data_start(length)
+        header["data_start"] = _aligned(_PREFIX + length)
         return header, os.fstat(f.fileno()).st_size
     except (OSError, ValueError):
         return None
 
 
-def _prune(folder: Path, keep: Path) -> None:
-    """Remove the cache files of tables that are gone or changed, then the oldest beyond
-    :data:`MAX_FILES` (``keep`` aside); a file another process has mapped stays mapped."""
-    files = []
-    for path in folder.glob("*.pack"):
-        if path == keep:
-            continue
-        try:
-            with open(path, "rb") as f:
-                got = _header(f)
-            stale = got is None or got[0]["key"] != _key(Path(got[0]["key"]["table"]))
-        except (OSError, KeyError, TypeError):  # the table is gone
-            stale = True
-        with contextlib.suppress(OSError):
-            if stale:
-                path.unlink()
-            else:
-                files.append((path.stat().st_mtime_ns, path))
-    for _, path in sorted(files, reverse=True)[MAX_FILES - 1 :]:
-        with contextlib.suppress(OSError):
-            path.unlink()
+def _load(key: Mapping[str, Any], folder: Path) -> Packed | None:
+    """The arrays and attributes mapped from ``key``'s cache file, or None when there is
+    none or it is not a whole, consistent one; a hit marks the file used."""
+    from .grid import Grid
 
-
-def load_cached(
-    table: Path, folder: Path | None
-) -> tuple[dict[str, np.ndarray], dict[str, Any]] | None:
-    """The packed arrays and attributes of ``table`` mapped from its cache file, or None.
-
-    None when the cache is off (``folder`` None), has no file for this table, or holds
-    one of another key (the table or the code changed), or one that is unreadable.
-
-    Parameters
-    ----------
-    table : Path
-        The table file (resolved).
-    folder : Path or None
-        The cache folder.
-
-    Returns
-    -------
-    (dict of ndarray, dict) or None
-        The arrays (copy-on-write views of the mapped file) and the table's attributes.
-    """
-    if folder is None or code_digest() is None:
-        return None
+    path = cache_file(key, folder)
     try:
-        # the header and the data from one open file: a file renamed over it meanwhile
-        # (another process's write) is not mixed in
-        with open(cache_file(table, folder), "rb") as f:
+        # the header and the data from one open file
+        with open(path, "rb") as f:
             got = _header(f)
             if got is None:
                 return None
             header, size = got
             start = header["data_start"]
-            if header["key"] != _key(table) or size != start + header["data_bytes"]:
+            if header["key"] != key or size != start + header["data_bytes"]:
                 return None
             mapped = np.memmap(f, dtype=np.uint8, mode="c")
         arrays = {}
@@ -266,45 +309,31 @@ def load_cached(
             at = start + offset
             view = mapped[at : at + math.prod(shape) * dt.itemsize].view(dt).reshape(shape)
             arrays[name] = np.asarray(view)  # an ndarray on the mapping, as numba takes it
+        attrs = header["attrs"]
+        if tuple(arrays) != NAMES or not _consistent(arrays, Grid.from_json(attrs["grid_spec"])):
+            return None
     except (OSError, ValueError, KeyError, TypeError):
         return None
-    if tuple(arrays) != NAMES:
-        return None
-    return arrays, header["attrs"]
+    with contextlib.suppress(OSError):
+        os.utime(path)  # most recently used (the pruning keeps these)
+    return arrays, attrs
 
 
-def store_cached(
-    table: Path, folder: Path | None, arrays: Mapping[str, np.ndarray], attrs: Mapping[str, Any]
-) -> None:
-    """Write the cache file of ``table`` (a temporary file renamed into place, so that a
-    reader never maps a partial one); nothing when the cache is off or not writable.
-
-    Parameters
-    ----------
-    table : Path
-        The table file (resolved), read and checked.
-    folder : Path or None
-        The cache folder.
-    arrays : mapping of ndarray
-        :func:`pack`'s arrays.
-    attrs : mapping
-        The table's global attributes.
-    """
-    if folder is None or code_digest() is None:
-        return
+def _store(key: Mapping[str, Any], folder: Path, arrays: Mapping[str, np.ndarray],
+           attrs: Mapping[str, Any]) -> None:  # fmt: skip
+    """Write ``key``'s cache file: a temporary file, flushed to the disk, then renamed
+    into place, so that no process maps a partial one (not even after a crash)."""
     entries, offset = [], 0
     for name in NAMES:
-        offset = -(-offset // ALIGN) * ALIGN
-        a = arrays[name]
-        entries.append([name, a.dtype.str, list(a.shape), offset])
-        offset += a.nbytes
+        offset = _aligned(offset)
+        entries.append([name, arrays[name].dtype.str, list(arrays[name].shape), offset])
+        offset += arrays[name].nbytes
+    header = {"key": dict(key), "attrs": dict(attrs), "arrays": entries, "data_bytes": offset}
     try:
-        text = json.dumps(
-            {"key": _key(table), "attrs": dict(attrs), "arrays": entries, "data_bytes": offset}
-        ).encode()
-    except (TypeError, ValueError, OSError):  # attributes JSON cannot hold
+        text = json.dumps(header).encode()
+    except (TypeError, ValueError):  # attributes JSON cannot hold
         return
-    start = _data_start(len(text))
+    start = _aligned(_PREFIX + len(text))
     try:
         folder.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(dir=folder, suffix=".partial")
@@ -316,9 +345,66 @@ def store_cached(
             for name, _, _, at in entries:
                 f.write(b"\0" * (start + at - f.tell()))
                 f.write(np.ascontiguousarray(arrays[name]).data)
-        os.replace(tmp, cache_file(table, folder))
-    except OSError:
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, cache_file(key, folder))
+    except BaseException as exc:  # an interrupt too: no partial file is left
         with contextlib.suppress(OSError):
             os.unlink(tmp)
-        return
-    _prune(folder, cache_file(table, folder))
+        if isinstance(exc, OSError):
+            return
+        raise
+    _prune(folder, cache_file(key, folder))
+
+
+def _prune(folder: Path, keep: Path) -> None:
+    """Remove partial files and cache files beyond the :data:`MAX_FILES` most recently
+    used (``keep`` is one of them) that have not been used for :data:`GRACE_SECONDS`."""
+    now = time.time()
+    files = []
+    for path in [*folder.glob("*.pack"), *folder.glob("*.partial")]:
+        with contextlib.suppress(OSError):
+            files.append((path.stat().st_mtime, path))
+    packs = sorted((f for f in files if f[1].suffix == ".pack" and f[1] != keep), reverse=True)
+    old = packs[MAX_FILES - 1 :] + [f for f in files if f[1].suffix == ".partial"]
+    for mtime, path in old:
+        if now - mtime > GRACE_SECONDS:
+            with contextlib.suppress(OSError):
+                path.unlink()
+
+
+def cached_pack(table: Path, read: Callable[[], Packed], folder: Path | None = None) -> Packed:
+    """A table's packed arrays and attributes: mapped from the cache, or read and cached.
+
+    Parameters
+    ----------
+    table : Path
+        The table file.
+    read : callable
+        Reads, checks and packs the table: ``read() -> (arrays, attrs)`` (its errors
+        propagate).
+    folder : Path, optional
+        The cache folder; :func:`.location.pack_cache_dir` when omitted (None there:
+        the cache is off).
+
+    Returns
+    -------
+    (dict of ndarray, dict)
+        :func:`pack`'s arrays and the table's global attributes.
+    """
+    folder = pack_cache_dir() if folder is None else folder
+    resolved = table.resolve()
+    key = table_key(resolved) if folder is not None else None
+    if key is not None:
+        got = _load(key, folder)
+        if got is not None:
+            return got
+    arrays, attrs = read()
+    # cached only when the table did not change while it was read, and not just now
+    if (
+        key is not None
+        and table_key(resolved) == key
+        and time.time() - key["mtime_ns"] * 1e-9 > RACY_SECONDS
+    ):
+        _store(key, folder, arrays, attrs)
+    return arrays, attrs
