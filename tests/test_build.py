@@ -21,7 +21,7 @@ from airbag_tables import Status, solve_many
 from airbag_tables.table.build import BuildError, build
 from airbag_tables.table.coords import CAP_BEND
 from airbag_tables.table.fingerprint import fingerprint
-from airbag_tables.table.grid import AXES, DEFAULT_GRID, Grid
+from airbag_tables.table.grid import AXES, DEFAULT_GRID, QUICK_GRID, Grid
 from airbag_tables.table.schema import FLOAT_VARS, INT_VARS, SCHEMA_VERSION
 
 from .conftest import burst_cap_psi, check_rough_point_is_solved
@@ -33,8 +33,9 @@ SMALL = {
     "k": {"values": [0.0, 0.5]},
     "burst_psi": {"values": [0.0, 5.0]},
     "eta": {"values": [0.0, 0.5, 1.0]},
-    # the lookup side on loading nodes of its own (the default grid refines small S)
+    # the lookup side on loading and fabric nodes of its own (as the default grid)
     "S_line": {"values": [2.0, 4.0, 10.0, 30.0]},
+    "k_line": {"values": [0.0, 0.2, 0.5]},
 }
 SMALL_TOML = """
 [Q]
@@ -55,6 +56,8 @@ values = [0.0, 5.0]
 values = [0.0, 0.5, 1.0]
 [S_line]
 values = [2.0, 4.0, 10.0, 30.0]
+[k_line]
+values = [0.0, 0.2, 0.5]
 """
 
 
@@ -111,10 +114,11 @@ def test_file_is_self_describing_and_matches_direct_solves(small_table: Path) ->
         np.testing.assert_array_equal(ds.bounces.values.ravel(), ref.bounces)
         # the burst threshold: just below it the patch bursts, just above it never does
         bt = ds.burst_threshold_psi.values
-        assert ds.burst_threshold_psi.dims == ("R", "S_line", "k")
+        assert ds.burst_threshold_psi.dims == ("R", "S_line", "k_line")
         np.testing.assert_array_equal(ds.S_line.values, grid.line_s)
+        np.testing.assert_array_equal(ds.k_line.values, grid.line_k)
         for i, j, m in [(0, 0, 0), (1, 1, 1), (3, 2, 0)]:
-            R, S, k = grid.axis("R").values[i], grid.line_s[j], grid.axis("k").values[m]
+            R, S, k = grid.axis("R").values[i], grid.line_s[j], grid.line_k[m]
             below = solve_many(2.0, R, S, k, bt[i, j, m] * (1 - 1e-6))
             above = solve_many(2.0, R, S, k, bt[i, j, m] * (1 + 1e-6))
             if above.status != Status.LANDED:  # (not a load that lands on the sealed spring)
@@ -123,7 +127,7 @@ def test_file_is_self_describing_and_matches_direct_solves(small_table: Path) ->
         # the bounce line: just above Q_bounce the load lands in one stroke, just below
         # it comes to rest first (an independent check of the build's bisection)
         qb = ds.Q_bounce.values
-        assert ds.Q_bounce.dims == ("R", "S_line", "k", "eta")
+        assert ds.Q_bounce.dims == ("R", "S_line", "k_line", "eta")
         b_max = grid.axis("burst_psi").values[-1]
 
         def line(idx):
@@ -132,7 +136,7 @@ def test_file_is_self_describing_and_matches_direct_solves(small_table: Path) ->
             return (
                 grid.axis("R").values[i],
                 grid.line_s[j],
-                grid.axis("k").values[m],
+                grid.line_k[m],
                 burst,
             )
 
@@ -307,6 +311,10 @@ def test_dask_local_cluster_equals_loky(small_table: Path, tmp_path: Path) -> No
         ("[S_line]\nrefine_below = 'low'\n", "`refine_below` must be a finite number"),
         ("[S_line]\nnum = 30\n", "grid axis 'S_line': expected a table with `values`"),
         ("S_line = 4.5\n", "grid axis 'S_line': expected a table with `values`"),
+        ("[k_line]\nvalues = [0.0, 0.3]\n", "k axis's first value 0.0 to its last 0.5"),
+        ("[k_line]\nvalues = [0.0, 0.3, 0.2, 0.5]\n", "grid axis 'k_line': values must increase"),
+        ("[k_line]\nnum = 2.5\n", "grid axis 'k_line': `num` must be an integer >= 1"),
+        ("[k_line]\nrefine_below = 0.1\n", "grid axis 'k_line': expected a table with `values`"),
     ],
 )
 def test_bad_grid_spec_is_a_clear_error(toml, fragment, tmp_path, capsys) -> None:
@@ -331,7 +339,7 @@ def test_lookup_side_loading_nodes_refine_the_s_axis_below_the_given_loading() -
     assert n_refined == 4
     mids = np.sqrt(s[:n_refined] * s[1 : n_refined + 1])
     assert grid.line_s == pytest.approx(np.sort(np.concatenate([s, mids])), rel=1e-12)
-    assert grid.line_shape == (29, len(s) + n_refined, 5, 11)
+    assert grid.line_shape == (29, len(s) + n_refined, 6, 11)
     assert grid.shape[2] == len(s)
     # the nodes survive the file's JSON, and a grid without refinement has the S axis
     again = Grid.from_json(grid.to_json())
@@ -356,6 +364,31 @@ def test_lookup_side_loading_nodes_refine_the_s_axis_below_the_given_loading() -
     assert Grid.from_json(lin.to_json()).digest == lin.digest
     # the default grid: 25 S nodes for the cubes, 33 for the lookup side
     assert (len(DEFAULT_GRID.axis("S").values), len(DEFAULT_GRID.line_s)) == (25, 33)
+
+
+def test_lookup_side_fabric_nodes_refine_the_k_axis() -> None:
+    # `num` nodes evenly over the k axis's range; the grid cubes keep the k axis
+    assert DEFAULT_GRID.axis("k").values == (0.0, 0.125, 0.25, 0.375, 0.5)
+    assert DEFAULT_GRID.line_k.tolist() == pytest.approx(np.linspace(0.0, 0.5, 6).tolist())
+    assert (DEFAULT_GRID.line_k[0], DEFAULT_GRID.line_k[-1]) == (0.0, 0.5)
+    assert DEFAULT_GRID.line_shape == (29, 33, 6, 11)
+    assert Grid.from_json(DEFAULT_GRID.to_json()).line_k.tolist() == DEFAULT_GRID.line_k.tolist()
+    # a file that gives k but not k_line gets the default number over its own k range,
+    # also over a base grid with explicit nodes (which fit another k axis)
+    base = json.loads(DEFAULT_GRID.to_json())
+    own = Grid.from_spec({"k": {"values": [0.0, 0.3]}}, base=base)
+    assert own.line_k.tolist() == pytest.approx(np.linspace(0.0, 0.3, 6).tolist())
+    assert Grid.from_json(own.to_json()).digest == own.digest
+    # no finer than the k axis, or one k node: the k axis itself
+    for spec in ({"k": {"values": [0.0]}}, {"k_line": {"num": 3}}, {"k_line": {"num": 5}}):
+        grid = Grid.from_spec(spec)
+        assert grid.k_line_nodes is None
+        assert grid.line_k.tolist() == grid.axis("k").array.tolist()
+    listed = Grid.from_spec({"k_line": {"values": [0.0, 0.05, 0.2, 0.5]}})
+    assert listed.line_k.tolist() == [0.0, 0.05, 0.2, 0.5]
+    assert listed.line_shape[2] == 4
+    # the quick grid keeps its two k nodes
+    assert QUICK_GRID.line_k.tolist() == [0.0, 0.5]
 
 
 def test_existing_table_of_another_grid_is_not_overwritten(small_table, tmp_path, capsys) -> None:

@@ -184,7 +184,9 @@ def test_info_and_history(capsys, tmp_path) -> None:
     info = _json(capsys)
     assert info["axes"]["S"]["points"] == 25
     ds = open_tables().dataset
-    assert info["lookup_nodes"] == {"xi": ds.sizes["xi"], "S_line": 33, "eta": ds.sizes["eta"]}
+    assert info["lookup_nodes"] == {
+        "xi": ds.sizes["xi"], "S_line": 33, "k_line": 6, "eta": ds.sizes["eta"]
+    }  # fmt: skip
     assert info["fingerprint"] == info["code_fingerprint"] == fingerprint()
     assert info["current"] is True
     # the check counts, against the stored grades

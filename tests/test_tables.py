@@ -46,12 +46,22 @@ def test_shipped_table_equals_fresh_solves(tables) -> None:
         np.testing.assert_array_equal(ds[name].values[idx], getattr(sol, name).astype(np.float32))
 
 
+def _float32_copy(x: np.ndarray) -> np.ndarray:
+    """``x`` as the lookup holds it: its log rounded to float32."""
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.exp(np.log(x).astype(np.float32).astype(np.float64))
+
+
 def test_lookup_reproduces_the_landed_table_nodes(tables) -> None:
     # at a node of the landed-side table, Q = Q_b (Q_max / Q_b)^xi, the lookup returns
     # the stored cell (up to float32 storage and the log transform)
     ds = tables.dataset
-    qb = ds.Q_bounce.values
-    bt = ds.burst_threshold_psi.values
+    # the point placed on the lookup's own copies of log Q_b and log b* (float32; the
+    # file holds them in float64): sigma at the bounce line goes as a square root of
+    # the distance from it, and next to the burst threshold the values are steep in the
+    # burst pressure, so a few 1e-8 in either moves them by a few 1e-6
+    qb = _float32_copy(ds.Q_bounce.values)
+    bt = _float32_copy(ds.burst_threshold_psi.values)
     q_max = DEFAULT_GRID.axis("Q").values[-1]
     b_max = DEFAULT_GRID.axis("burst_psi").values[-1]
     # a line's burst pressure: eta times the cap; above b_max (on lines with b* > b_max
@@ -62,7 +72,7 @@ def test_lookup_reproduces_the_landed_table_nodes(tables) -> None:
     n_valid = 0
     for line in lines:
         i, j, m, e = line
-        R, k = DEFAULT_GRID.axis("R").values[i], DEFAULT_GRID.axis("k").values[m]
+        R, k = DEFAULT_GRID.axis("R").values[i], DEFAULT_GRID.line_k[m]
         S = DEFAULT_GRID.line_s[j]  # the lookup side's loading nodes
         b = burst[i, j, m, e]
         q = qb[tuple(line)]
@@ -71,12 +81,9 @@ def test_lookup_reproduces_the_landed_table_nodes(tables) -> None:
         sel = (slice(None), *line)
         ok = res.valid
         n_valid += int(ok.sum())
-        # sigma at the bounce line (xi = 0) goes as a square root of the distance from
-        # it: the lookup's float32 copy of log Q_b (to about 3e-8; the file holds it in
-        # float64) moves it by up to a few 1e-6 there
-        for name, atol in (("N", 1e-6), ("sigma", 5e-6), ("T1", 1e-6)):
+        for name in ("N", "sigma", "T1"):
             np.testing.assert_allclose(
-                getattr(res, name)[ok], ds[f"{name}_landed"].values[sel][ok], rtol=2e-6, atol=atol
+                getattr(res, name)[ok], ds[f"{name}_landed"].values[sel][ok], rtol=1e-6, atol=1e-7
             )
     assert n_valid > 0.5 * len(lines) * ds.sizes["xi"]
 

@@ -363,11 +363,9 @@ def run_info(args: argparse.Namespace) -> ExitCode:
         for a in tables.grid.axes
     }
     # the lookup side's own nodes: landed-side orifice and burst coordinates, loading
-    lookup_nodes = {
-        "xi": len(tables.grid.xi),
-        "S_line": len(tables.grid.line_s),
-        "eta": len(tables.grid.eta),
-    }
+    g = tables.grid
+    lookup_nodes = {"xi": len(g.xi), "S_line": len(g.line_s), "k_line": len(g.line_k),
+                    "eta": len(g.eta)}  # fmt: skip
     if args.json:
         print(
             json.dumps(
@@ -393,10 +391,11 @@ def run_info(args: argparse.Namespace) -> ExitCode:
         print(
             f"  {name:<10} {a['from']:>8g} to {a['to']:<8g} {a['points']:3d} points, {a['scale']}"
         )
-    refined = " (the S axis refined)" if tables.grid.s_line_nodes is not None else ""
+    s_ref = " (the S axis refined)" if tables.grid.s_line_nodes is not None else ""
+    k_ref = " (the k axis refined)" if tables.grid.k_line_nodes is not None else ""
     print(
-        f"  lookup side: {lookup_nodes['xi']} xi, {lookup_nodes['S_line']} S{refined}, "
-        f"{lookup_nodes['eta']} eta nodes"
+        f"  lookup side: {lookup_nodes['xi']} xi, {lookup_nodes['S_line']} S{s_ref}, "
+        f"{lookup_nodes['k_line']} k{k_ref}, {lookup_nodes['eta']} eta nodes"
     )
     state = (
         "matches the installed code"

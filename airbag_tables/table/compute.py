@@ -101,7 +101,7 @@ def solve_block(
 def burst_thresholds(grid: Grid) -> np.ndarray:
     """Largest bursting patch pressure [psi] at every (R, S_line, k) node of the lookup
     side, shape (R, S_line, k)."""
-    R, S, k = np.meshgrid(grid.axis("R").array, grid.line_s, grid.axis("k").array, indexing="ij")
+    R, S, k = np.meshgrid(grid.axis("R").array, grid.line_s, grid.line_k, indexing="ij")
     out = np.empty(R.size)
     burst_threshold(R.ravel(), S.ravel(), k.ravel(), RTOL, ATOL, out)
     return out.reshape(R.shape)
@@ -263,7 +263,7 @@ def with_check(ds: Any, grid: Grid, checked: dict[str, np.ndarray]) -> Any:
         ds[name] = (CELL_DIMS, checked[name], variable_attrs(name))
     # the check points' k and eta: the first node's face, then each cell's middle (the
     # middle in log k on a log-scaled k axis, the lookup's coordinate)
-    k_nodes, eta_nodes = grid.axis("k").array, np.asarray(grid.eta)
+    k_nodes, eta_nodes = grid.line_k, np.asarray(grid.eta)
     geometric = (grid.axis("k").scale == "log", False)
     mid = [
         (np.sqrt(x[:-1] * x[1:]) if geo else 0.5 * (x[:-1] + x[1:])) if len(x) > 1 else x
@@ -361,6 +361,11 @@ def to_dataset(grid: Grid, arrays: dict[str, np.ndarray]) -> Any:
         "S_line",
         grid.line_s,
         {**variable_attrs("S_line"), "interpolation_scale": grid.axis("S").scale},
+    )
+    coords["k_line"] = (
+        "k_line",
+        grid.line_k,
+        {**variable_attrs("k_line"), "interpolation_scale": grid.axis("k").scale},
     )
     data["burst_threshold_psi"] = (
         LOOKUP_LAYOUT["burst_threshold_psi"],

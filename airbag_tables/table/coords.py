@@ -150,7 +150,7 @@ def k_map_of(grid: Any) -> np.ndarray:
     """``[K_LOAD, 1 if S is log-scaled]`` for :func:`k_stretch`, or zeros (plain k)
     where the grid's k axis is log-scaled or has one node."""
     k, s = grid.axis("k"), grid.axis("S")
-    if k.scale == "log" or len(k.values) < 2:
+    if k.scale == "log" or len(grid.line_k) < 2:
         return np.zeros(2)
     return np.array([K_LOAD, 1.0 if s.scale == "log" else 0.0])
 

@@ -28,8 +28,13 @@ range::
     refine_below = 4.5  # the S axis and the midpoints of its intervals up to S = 4.5
                         # (or `values`, from the S axis's first value to its last)
 
+    [k_line]            # the lookup table's fabric nodes (left out: the k axis)
+    num = 6             # evenly spaced over the k axis's range
+                        # (or `values`, from the k axis's first value to its last)
+
 Axes left out of the file take the default grid's values (a file that gives ``S`` but
-not ``S_line`` gets the default refinement of its own S axis).
+not ``S_line`` gets the default refinement of its own S axis, and one that gives ``k``
+but not ``k_line`` the default number of nodes over its own k range).
 """
 
 from __future__ import annotations
@@ -68,6 +73,8 @@ DEFAULT_SPEC: dict[str, dict[str, Any]] = {
     # lookup table: loading nodes, the S axis with its intervals halved below S = 4.5
     # (see _line_s_from_spec)
     "S_line": {"refine_below": 4.5},
+    # lookup table: fabric nodes, finer than the k axis (see _line_k_from_spec)
+    "k_line": {"num": 6},
 }
 
 #: A small grid over the same ranges, for quick runs and tests.
@@ -80,6 +87,7 @@ QUICK_SPEC: dict[str, dict[str, Any]] = {
     "xi": {"num": 9, "power": 2.0},
     "eta": {"num": 2},
     "S_line": {"refine_below": 0.0},
+    "k_line": {"num": 2},
 }
 
 
@@ -255,6 +263,61 @@ def _line_s_from_spec(spec: Any, s_axis: Axis) -> tuple[float, ...] | None:
     return tuple(float(v) for v in values)
 
 
+def _line_k_from_spec(spec: Any, k_axis: Axis) -> tuple[float, ...] | None:
+    """The lookup table's fabric nodes from ``[k_line]``; None where they are the k axis.
+
+    ``num = n`` spaces ``n`` nodes evenly over the k axis's range (its own scale);
+    ``values`` lists them, from the k axis's first value to its last. The landed side's
+    error in N is largest along k (random useful bags off by more than 0.5 % in N, table
+    only: put on their nearest k node, 61 % of them are inside it, against 6-31 % for
+    the other axes), so its lines are on 6 k nodes where the grid cubes keep 5 (their
+    rebounding cells cost hundreds of steps each; the lines a few solves). Measured on
+    2,000 random useful bags (one sample), table only, the grid cubes' 5 k nodes -> 6
+    -> 7 on the lookup side: N p99 0.777 -> 0.572 -> 0.547 % (max 2.32 -> 1.57 ->
+    1.09 %), sigma p99 0.0149 -> 0.0128 -> 0.0128, T1 p99 0.0182 -> 0.0169 -> 0.0147;
+    the default lookup solves 16.1 -> 12.4 -> 10.2 % of them. A full build took 97.6 ->
+    112.1 -> 122.0 s: 7 is over the 2 minutes a build may take."""
+    where = "grid axis 'k_line'"
+    if not isinstance(spec, dict) or set(spec) - {"values", "num"} or len(spec) != 1:
+        msg = f"{where}: expected a table with `values` or `num`, got {spec!r}"
+        raise ValueError(msg)
+    k = k_axis.array
+    if "num" in spec:
+        num = spec["num"]
+        if isinstance(num, bool) or not isinstance(num, int) or num < 1:
+            msg = f"{where}: `num` must be an integer >= 1, got {num!r}"
+            raise ValueError(msg)
+        if k.size < 2 or num <= k.size:  # no finer than the k axis: the k axis
+            return None
+        if k_axis.scale == "log":
+            values = np.round(np.geomspace(k[0], k[-1], num), 12)
+        else:
+            values = np.round(np.linspace(k[0], k[-1], num), 12)
+        values[0], values[-1] = k[0], k[-1]
+    else:
+        try:
+            values = np.asarray(spec["values"], dtype=np.float64)
+        except (TypeError, ValueError):
+            msg = f"{where}: `values` must be a list of numbers, got {spec['values']!r}"
+            raise ValueError(msg) from None
+        if values.ndim == 1 and values.size == k.size and np.array_equal(values, k):
+            return None  # the k axis itself (a one-node axis included)
+        if (
+            values.ndim != 1
+            or values.size < 2
+            or not np.all(np.isfinite(values))
+            or np.any(np.diff(values) <= 0)
+            or values[0] != k[0]
+            or values[-1] != k[-1]
+        ):
+            msg = (
+                f"{where}: values must increase strictly from the k axis's first value "
+                f"{float(k[0])!r} to its last {float(k[-1])!r}, got {values.tolist()}"
+            )
+            raise ValueError(msg)
+    return tuple(float(v) for v in values)
+
+
 @dataclass(frozen=True)
 class Grid:
     """The five axes of a chart database, and the landed-side axis of its lookup table.
@@ -272,12 +335,15 @@ class Grid:
         the burst axis over its largest value.
     s_line_nodes : tuple of float or None
         The lookup table's loading nodes (:attr:`line_s`); None: the S axis.
+    k_line_nodes : tuple of float or None
+        The lookup table's fabric nodes (:attr:`line_k`); None: the k axis.
     """
 
     axes: tuple[Axis, ...]
     xi: tuple[float, ...] = ()
     eta_nodes: tuple[float, ...] | None = None
     s_line_nodes: tuple[float, ...] | None = None
+    k_line_nodes: tuple[float, ...] | None = None
 
     @classmethod
     def from_spec(cls, spec: dict[str, Any], base: dict[str, Any] | None = None) -> Grid:
@@ -300,7 +366,7 @@ class Grid:
             For an unknown axis, an empty, unsorted or duplicate-valued axis, or values
             outside the model's domain.
         """
-        known = [*AXES, "xi", "eta", "S_line"]
+        known = [*AXES, "xi", "eta", "S_line", "k_line"]
         unknown = set(spec) - set(known)
         if unknown:
             msg = f"unknown grid axes {sorted(unknown)}; the axes are {known}"
@@ -315,7 +381,11 @@ class Grid:
             # the base's explicit nodes do not fit a file's own S axis: its refinement
             s_line = DEFAULT_SPEC["S_line"]
         s_nodes = None if s_line is None else _line_s_from_spec(s_line, axes[AXES.index("S")])
-        return cls(axes, xi, eta, s_nodes)
+        k_line = merged.get("k_line")
+        if "k" in spec and "k_line" not in spec and isinstance(k_line, dict) and "values" in k_line:
+            k_line = DEFAULT_SPEC["k_line"]  # likewise for a file's own k axis
+        k_nodes = None if k_line is None else _line_k_from_spec(k_line, axes[AXES.index("k")])
+        return cls(axes, xi, eta, s_nodes, k_nodes)
 
     @classmethod
     def from_toml(cls, path: str | Path) -> Grid:
@@ -362,6 +432,7 @@ class Grid:
         # written out even where the nodes are the S axis's: read back, a spec without
         # them would take the default refinement
         spec["S_line"] = {"values": list(self.line_s)}
+        spec["k_line"] = {"values": list(self.line_k)}
         return json.dumps(spec, sort_keys=True, separators=(",", ":"))
 
     @property
@@ -392,9 +463,18 @@ class Grid:
         return self.axis("S").array
 
     @property
+    def line_k(self) -> np.ndarray:
+        """The lookup table's fabric nodes: the k axis, or finer where ``[k_line]`` says
+        (the default grid's 6 over its 5). The burst threshold, the bounce line and the
+        landed side are tabulated on them; the grid cubes on the k axis."""
+        if self.k_line_nodes is not None:
+            return np.asarray(self.k_line_nodes, dtype=np.float64)
+        return self.axis("k").array
+
+    @property
     def line_shape(self) -> tuple[int, ...]:
-        """Shape of the (R, S_line, k, eta) lines of the lookup table along Q."""
-        return (self.shape[1], len(self.line_s), self.shape[3], len(self.eta))
+        """Shape of the (R, S_line, k_line, eta) lines of the lookup table along Q."""
+        return (self.shape[1], len(self.line_s), len(self.line_k), len(self.eta))
 
     @property
     def n_lines(self) -> int:
@@ -405,8 +485,7 @@ class Grid:
         """R, S, k and ``eta * b_max`` (as burst_psi) of the lines ``start:stop``, C order."""
         idx = np.unravel_index(np.arange(start, stop), self.line_shape)
         b_max = self.axis("burst_psi").values[-1]
-        nodes = [self.axis("R").array, self.line_s, self.axis("k").array,
-                 self.eta * b_max]  # fmt: skip
+        nodes = [self.axis("R").array, self.line_s, self.line_k, self.eta * b_max]
         names = ("R", "S", "k", "burst_psi")
         return {n: v[i] for n, v, i in zip(names, nodes, idx, strict=True)}
 

@@ -169,7 +169,7 @@ class Tables:
             for a, x in (
                 ("R", self.grid.axis("R").array),
                 ("S", self.grid.line_s),
-                ("k", self.grid.axis("k").array),
+                ("k", self.grid.line_k),
             )
         )
         eta_nodes = np.ascontiguousarray(self.grid.eta)

@@ -16,16 +16,17 @@ from typing import Any
 
 import numpy as np
 
-#: Version of the table layout; bump when variables, dimensions or meanings change (6:
-#: the burst coordinate ``eta`` over a smooth cap, :func:`.coords.burst_cap`; 5 over
-#: ``min(b*, b_max)``).
-SCHEMA_VERSION: int = 6
+#: Version of the table layout; bump when variables, dimensions or meanings change (7:
+#: the lookup side on its own fabric nodes ``k_line``; 6: the burst coordinate ``eta``
+#: over a smooth cap, :func:`.coords.burst_cap`; 5 over ``min(b*, b_max)``).
+SCHEMA_VERSION: int = 7
 
 #: Dimensions of the grid cubes.
 GRID_DIMS: tuple[str, ...] = ("Q", "R", "S", "k", "burst_psi")
-#: Dimensions of the bounce line (one line along Q per (R, S_line, k, eta)): the lookup
-#: side's loading nodes ``S_line`` are the S axis refined at small S (:mod:`.grid`).
-LINE_DIMS: tuple[str, ...] = ("R", "S_line", "k", "eta")
+#: Dimensions of the bounce line (one line along Q per (R, S_line, k_line, eta)): the
+#: lookup side's loading nodes ``S_line`` are the S axis refined at small S, its fabric
+#: nodes ``k_line`` the k axis refined (:mod:`.grid`).
+LINE_DIMS: tuple[str, ...] = ("R", "S_line", "k_line", "eta")
 #: Dimensions of the landed-side lookup table.
 LANDED_DIMS: tuple[str, ...] = ("xi", *LINE_DIMS)
 #: Dimensions of ``lookup_grade`` and ``interpolation_grade``: the cells between the
@@ -42,7 +43,7 @@ SURPLUS_QUANTITIES: tuple[str, ...] = ("log(N + 1)", "sigma^2", "log(T1)", "E_re
 
 #: What a lookup and the inversions read: variable -> dimensions.
 LOOKUP_LAYOUT: dict[str, tuple[str, ...]] = {
-    "burst_threshold_psi": ("R", "S_line", "k"),
+    "burst_threshold_psi": ("R", "S_line", "k_line"),
     "Q_bounce": LINE_DIMS,
     "N_landed": LANDED_DIMS,
     "sigma_landed": LANDED_DIMS,
@@ -150,9 +151,10 @@ def dimension_sizes(grid: Any) -> dict[str, int]:
     sizes["xi"] = len(grid.xi)
     sizes["eta"] = len(grid.eta)
     sizes["S_line"] = len(grid.line_s)
+    sizes["k_line"] = len(grid.line_k)
     for name in LANDED_DIMS:
         sizes[f"{name}_cell"] = max(sizes[name] - 1, 1)
-    sizes["k_check"] = sizes["k_cell"] + 1
+    sizes["k_check"] = sizes["k_line_cell"] + 1
     sizes["eta_check"] = sizes["eta_cell"] + 1
     sizes["quantity"] = len(SURPLUS_QUANTITIES)
     return sizes
