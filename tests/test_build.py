@@ -366,6 +366,20 @@ def test_lookup_side_loading_nodes_refine_the_s_axis_below_the_given_loading() -
     assert (len(DEFAULT_GRID.axis("S").values), len(DEFAULT_GRID.line_s)) == (25, 33)
 
 
+def test_the_k_faces_of_re_checked_cells() -> None:
+    # the first node's face of each cell past the first along k (shared with the cell
+    # below), and the last node's face of each last cell; the other coordinates at the
+    # cell's middle
+    from airbag_tables.table.check import _k_face_points
+
+    cells = np.array([[0, 1, 2, 0, 4], [3, 0, 0, 2, 1], [5, 5, 5, 4, 0]])
+    faces, t = _k_face_points(cells, 6)  # 5 cells along k
+    np.testing.assert_array_equal(faces, cells[[1, 2, 2]])
+    np.testing.assert_array_equal(t[:, 3], [0.0, 0.0, 1.0])
+    np.testing.assert_array_equal(np.delete(t, 3, axis=1), 0.5)
+    assert len(_k_face_points(cells, 1)[0]) == 0  # one k node: no face
+
+
 def test_lookup_side_fabric_nodes_refine_the_k_axis() -> None:
     # `num` nodes evenly over the k axis's range; the grid cubes keep the k axis
     assert DEFAULT_GRID.axis("k").values == (0.0, 0.125, 0.25, 0.375, 0.5)

@@ -84,3 +84,20 @@ def test_data_chart_values_within_twice_the_tolerance(tables, S, k, burst_psi) -
     for name, e in _chart_errors(tables, S, k, burst_psi).items():
         tol = LOOKUP_TOLERANCE[name]
         assert np.percentile(e, 99) <= 2 * tol, (name, np.percentile(e, 99))
+
+
+#: (S, k, burst_psi): charts on an interior node of the lookup side's k nodes (0.1, 0.2,
+#: 0.3, 0.4 of the default grid), where a lookup reads the face between two k cells:
+#: the check grades the re-checked cells at their k faces too
+#: (:func:`airbag_tables.table.check._k_face_points`). Without that, measured on the
+#: same planes: N p99 0.98 % at (4.1, 0.3, 7) and 0.52 % at (4.1, 0.2, 7).
+ON_K_NODES = [(4.1, 0.3, 7.0), (4.1, 0.2, 7.0), (7.26, 0.1, 5.0)]
+
+
+@pytest.mark.parametrize(("S", "k", "burst_psi"), ON_K_NODES)
+def test_data_chart_values_on_a_k_node_meet_the_tolerance_at_p99(tables, S, k, burst_psi) -> None:
+    assert np.min(np.abs(tables.grid.line_k - k)) < 1e-12  # on a node
+    for name, e in _chart_errors(tables, S, k, burst_psi).items():
+        tol = LOOKUP_TOLERANCE[name]
+        assert np.percentile(e, 99) <= tol, (name, np.percentile(e, 99))
+        assert e.max() <= 4 * tol, (name, e.max())

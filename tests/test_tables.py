@@ -316,6 +316,32 @@ def _recheck_coordinates(tables, cell: np.ndarray) -> np.ndarray:
     return np.array(out)
 
 
+def _k_face_coordinates(tables, cell: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The middles of ``cell``'s k faces checked with its re-check, in lookup coordinates,
+    worked out here: its first k node's face past the first cell along k, its last
+    node's face in the last cell, each with its projection on the no-patch face for a
+    cell on it; and which lie on the cell's first k node (outside the table, those do
+    not count; a point on the last node's face outside fails the cell)."""
+    nodes = tables.stages.landed[2]
+    n_k = len(nodes[3])
+    mid = np.array([nd[i] if len(nd) == 1 else 0.5 * (nd[i] + nd[i + 1])
+                    for nd, i in zip(nodes, cell, strict=True)])  # fmt: skip
+    out, on_first = [], []
+    for j, first in ((cell[3], True), (cell[3] + 1, False)):
+        if (first and cell[3] == 0) or (not first and cell[3] != n_k - 2):
+            continue
+        w = mid.copy()
+        w[3] = nodes[3][j]
+        out.append(w)
+        on_first.append(first)
+        if cell[4] == 0 and len(nodes[4]) > 1 and nodes[4][0] == 0.0:
+            wf = w.copy()
+            wf[4] = 0.0
+            out.append(wf)
+            on_first.append(True)  # on the no-patch face: does not count outside either
+    return np.array(out).reshape(-1, 5), np.array(on_first, dtype=bool)
+
+
 def _under_the_top_burst(tables, cell: np.ndarray, W: np.ndarray, bags: dict, bags_at) -> dict:
     """The bags at points ``W`` of ``cell``, a point whose burst pressure lies above
     the table's largest (where the line's cap bends beyond it) taken instead at the same
@@ -344,10 +370,17 @@ def test_rechecked_cells_are_graded_by_the_served_table(tables) -> None:
     ds = tables.dataset
     first, grade = ds["interpolation_grade"].values, ds["lookup_grade"].values
     rechecked = (first > ROUGH_GRADE) & (first <= 250)
-    np.testing.assert_array_equal(grade[~rechecked], first[~rechecked])
+    # a re-checked cell's first k face grades the cell below too (the face it shares)
+    above = np.zeros_like(rechecked)
+    above[:, :, :, :-1] = rechecked[:, :, :, 1:]
+    alone = ~rechecked & ~above
+    np.testing.assert_array_equal(grade[alone], first[alone])
+    below = ~rechecked & above
+    assert np.all(grade[below] >= first[below])
+    assert np.any(grade[below] > first[below])
     # the surplus mends a quarter of them (README: 26 %)
     assert 0.15 < np.mean(grade[rechecked] <= ROUGH_GRADE) < 0.6
-    cells = np.argwhere(rechecked)
+    cells = np.argwhere(rechecked & ~above)  # graded by their own points alone
     rng = np.random.default_rng(8)
     tol = LOOKUP_TOLERANCE
     graded, on_face, outside = 0, 0, 0
@@ -355,11 +388,13 @@ def test_rechecked_cells_are_graded_by_the_served_table(tables) -> None:
         if graded >= 150 and outside >= 3:
             break
         W = _recheck_coordinates(tables, cell)
+        face = np.arange(len(W)) % (len(W) // 2) > 0  # each point, then its face points
+        Wk, on_k = _k_face_coordinates(tables, cell)
+        W, face = np.concatenate([W, Wk]), np.concatenate([face, on_k])
         bags = _under_the_top_burst(tables, cell, W, bags_at(tables, W), bags_at)
         with np.errstate(invalid="ignore"):
             inside = np.isfinite(bags["Q"]) & tables.inside(bags)
         g = grade[tuple(cell)]
-        face = np.arange(len(W)) % (len(W) // 2) > 0  # each point, then its face points
         if np.any(~inside & ~face):
             assert g == 255, (cell, g)
             outside += 1

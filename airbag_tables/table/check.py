@@ -12,9 +12,10 @@ which the lookup adds back inside the cell (:mod:`.surplus`), so that the table 
 exact there and they cannot grade it any more.
 
 A cell graded rough by its midpoint (:func:`.interpolation.rough_grade`) is then solved
-again at two re-check points (:func:`recheck_points`) and graded by the error of the
-table as a lookup serves it, the surplus added: that is its ``lookup_grade``, and a
-lookup solves the points of the cells still rough. Every other cell's ``lookup_grade``
+again at two re-check points and at its k faces (:func:`recheck_points`) and graded by
+the error of the table as a lookup serves it, the surplus added: that is its
+``lookup_grade`` (a face's error grades both cells that share it), and a lookup solves
+the points of the cells still rough. Every other cell's ``lookup_grade``
 is its ``interpolation_grade``. The inversion's plane, which reads the table without
 the surplus, goes by ``interpolation_grade``.
 """
@@ -109,9 +110,10 @@ RECHECK_T: float = 0.25
 def recheck_points(
     tables: Tables, cells: np.ndarray
 ) -> tuple[np.ndarray, dict[str, np.ndarray], np.ndarray]:
-    """The re-check points of landed-side cells ``cells`` (:data:`RECHECK_T`),
-    with their projections on the k = 0 and no-patch faces for a cell on those faces
-    (as :func:`cell_midpoints` checks its midpoint there).
+    """The re-check points of landed-side cells ``cells`` (:data:`RECHECK_T`) and the
+    middles of their k faces (:func:`_k_face_points`), with their projections on the
+    k = 0 and no-patch faces for a cell on those faces (as :func:`cell_midpoints`
+    checks its midpoint there).
 
     Parameters
     ----------
@@ -129,7 +131,52 @@ def recheck_points(
     first = np.where((cells + np.arange(5)) % 2 == 0, RECHECK_T, 1.0 - RECHECK_T)
     both = np.concatenate([cells, cells])
     t = np.concatenate([first, 1.0 - first])
-    return _with_faces(tables, both, _in_cells(nodes, both, t))
+    got = _with_faces(tables, both, _in_cells(nodes, both, t))
+    face_cells, face_t = _k_face_points(cells, len(nodes[_K_AXIS]))
+    if not len(face_cells):
+        return got
+    faced = _with_faces(tables, face_cells, _in_cells(nodes, face_cells, face_t))
+    # the points on their cell's first k node (the flag cell_midpoints gives the k = 0
+    # face's); a last cell's last-node face is an ordinary point of that cell
+    k = np.log(faced[1]["k"]) if tables.stages.log_sk[1] else faced[1]["k"]
+    faced[2][:, 0] |= np.abs(k - nodes[_K_AXIS][faced[0][:, _K_AXIS]]) <= 1e-12
+    return (
+        np.concatenate([got[0], faced[0]]),
+        {a: np.concatenate([got[1][a], faced[1][a]]) for a in got[1]},
+        np.concatenate([got[2], faced[2]]),
+    )
+
+
+#: The landed side's k axis among (xi, R, S, k, eta).
+_K_AXIS: int = 3
+
+
+def _k_face_points(cells: np.ndarray, n_k: int) -> tuple[np.ndarray, np.ndarray]:
+    """The k faces of re-checked cells ``cells`` (their other coordinates at the cell's
+    middle): the first node's face of each cell past the first along k (a face it shares
+    with the cell below), and the last node's face of each last cell.
+
+    A data chart sits at one k, often on a node (k = 0.1, 0.2, ... of the default
+    grid's). The surplus makes the table exact at the midpoints, the re-check points lie
+    between midpoints and nodes along every axis, and a face on a node is the farthest
+    from both: there the table alone was measured off by N p99 1.47 % on a chart plane
+    (S 4.1, k 0.3, 7 psi) whose cells the re-check graded smooth (the default lookup's
+    N p99 0.70 %). The k = 0 face is checked with the midpoints (:data:`FACE_AXES`).
+
+    Returns
+    -------
+    cells : ndarray of int64, shape (f, 5)
+    t : ndarray, shape (f, 5)
+        The points' fractions of their cells (:func:`_in_cells`).
+    """
+    if n_k < 2:
+        return np.empty((0, 5), dtype=cells.dtype), np.empty((0, 5))
+    lower = cells[cells[:, _K_AXIS] > 0]
+    upper = cells[cells[:, _K_AXIS] == n_k - 2]
+    t = np.full((len(lower) + len(upper), 5), 0.5)
+    t[: len(lower), _K_AXIS] = 0.0
+    t[len(lower) :, _K_AXIS] = 1.0
+    return np.concatenate([lower, upper]), t
 
 
 def _in_cells(nodes: tuple[np.ndarray, ...], cells: np.ndarray, t: np.ndarray) -> np.ndarray:
@@ -232,12 +279,15 @@ def bags_at(tables: Tables, W: np.ndarray) -> dict[str, np.ndarray]:
     V[:, 4] = W[:, 4]
     _stage_parallel(qb[0], qb[1], *qb[2], V, out, src)
     log_qb = np.where(src == Source.INVALID, np.nan, out[:, 0])
+    # the compiled maps take contiguous columns: one specialisation, the one the build's
+    # warm-up compiles (a strided column compiled another in the build itself)
+    xi, eta = np.ascontiguousarray(W[:, 0]), np.ascontiguousarray(W[:, 4])
     return {
-        "Q": np.exp(log_q_of(W[:, 0], log_qb, st.log_q_max)),
+        "Q": np.exp(log_q_of(xi, log_qb, st.log_q_max)),
         "R": np.exp(W[:, 1]),
         "S": np.exp(W[:, 2]) if st.log_sk[0] else W[:, 2],
         "k": np.exp(W[:, 3]) if st.log_sk[1] else W[:, 3],
-        "burst_psi": burst_of(W[:, 4], cap),
+        "burst_psi": burst_of(eta, cap),
     }
 
 
@@ -320,7 +370,14 @@ def regrade_cells(
         The grades a lookup goes by (:func:`.interpolation.is_rough`).
     """
     grade = np.array(interpolation_grade, dtype=np.uint8)
-    _cell_max(grade, cells, _point_grades(served, points, faces, solved)[0])
+    g = _point_grades(served, points, faces, solved)[0]
+    _cell_max(grade, cells, g)
+    # a point on a cell's first k node past the first grades the cell below too, whose
+    # face it is as well (:func:`_k_face_points`)
+    below = faces[:, 0] & (cells[:, _K_AXIS] > 0)
+    neighbours = cells[below].copy()
+    neighbours[:, _K_AXIS] -= 1
+    np.maximum.at(grade, tuple(neighbours.T), g[below])
     return grade
 
 
