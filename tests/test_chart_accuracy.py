@@ -29,9 +29,10 @@ from airbag_tables.output.charts import data_chart_values
 #: extensible-fabric and 5 psi patch charts at an off-node loading.
 PLANES = [(7.26, 0.0, 0.0), (2.2, 0.0, 0.0), (10.0, 0.0, 0.0), (25.0, 0.0, 0.0),
           (7.26, 0.25, 0.0), (4.1, 0.0, 5.0)]  # fmt: skip
-#: A strong patch on extensible fabric: known to miss the tolerance in N (measured: p99
-#: 0.74 %, max 2.20 %; within twice the tolerance at p99). Strict: it fails the suite
-#: when it starts to pass, so that the mark comes off.
+#: A strong patch on extensible fabric: known to miss the tolerance in N at its maximum
+#: (measured: p99 0.45 %, max 2.43 %, 22 of 2,834 points over 0.5 %; p99 0.74 % and max
+#: 2.20 % on schema 6's table, on 5 k nodes). Strict: it fails the suite when it starts
+#: to pass, so that the mark comes off.
 STRONG_PATCH = (6.3, 0.25, 9.0)
 
 
@@ -68,7 +69,7 @@ def _chart_errors(tables, S: float, k: float, burst_psi: float) -> dict[str, np.
         *PLANES,
         pytest.param(
             *STRONG_PATCH,
-            marks=pytest.mark.xfail(strict=True, reason="N p99 0.74 %, max 2.2 % (README)"),
+            marks=pytest.mark.xfail(strict=True, reason="N max 2.43 % (README)"),
         ),
     ],
 )

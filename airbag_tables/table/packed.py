@@ -5,7 +5,7 @@ compiled interpolation takes (:class:`.lookup.Tables`): float32 rows of the smoo
 quantities (:func:`.coords.to_smooth`), a usable-cell mask beside each, the bounce
 lines' per-line view, the cell check's grades and surplus. Packing the default table
 takes about half the time of ``open_tables`` in a fresh process (its zlib chunks
-inflated, then converted), and the packed arrays (64 MB) are the bulk of its memory.
+inflated, then converted), and the packed arrays (78 MB) are the bulk of its memory.
 
 So :func:`cached_pack` writes the packed arrays of a table file once to the per-user
 cache (:func:`.location.pack_cache_dir`), and later opens map that file into memory
@@ -70,7 +70,7 @@ MAGIC: bytes = b"ABPACK\x00\x02"
 _PREFIX: int = len(MAGIC) + 8
 #: Alignment of each array in a cache file [bytes] (a cache line; numpy needs 16).
 ALIGN: int = 64
-#: Cache files kept in the folder, the most recently used (64 MB each for the default
+#: Cache files kept in the folder, the most recently used (78 MB each for the default
 #: grid); the others are removed when unused for :data:`GRACE_SECONDS`.
 MAX_FILES: int = 4
 #: Time a cache file unused, or a partial one, is left alone by the pruning [s] (a
