@@ -130,7 +130,8 @@ def refined_table(n_s: int, n_k: int, folder: Path) -> Tables:
 
     spec = copy.deepcopy(DEFAULT_SPEC)
     spec["S"]["num"], spec["k"]["num"] = n_s, n_k
-    spec["S_line"] = {"refine_below": 0.0}  # the lookup side on those S nodes alone
+    spec["S_line"] = {"refine_below": 0.0}  # the lookup side on those S and k nodes alone
+    spec["k_line"] = {"num": n_k}
     q, b = spec["Q"], spec["burst_psi"]
     spec["Q"] = {"values": [q["start"], 0.45, q["stop"]]}
     spec["burst_psi"] = {"values": [b["start"], 0.5 * (b["start"] + b["stop"]), b["stop"]]}

@@ -367,17 +367,23 @@ def test_lookup_side_loading_nodes_refine_the_s_axis_below_the_given_loading() -
 
 
 def test_the_k_faces_of_re_checked_cells() -> None:
-    # the first node's face of each cell past the first along k (shared with the cell
-    # below), and the last node's face of each last cell; the other coordinates at the
+    # each k face of a re-checked cell once: the first node's face of each cell past the
+    # first along k (shared with the cell below), the last node's face of each cell whose
+    # cell above is not re-checked (or that is the last); the other coordinates at the
     # cell's middle
     from airbag_tables.table.check import _k_face_points
 
-    cells = np.array([[0, 1, 2, 0, 4], [3, 0, 0, 2, 1], [5, 5, 5, 4, 0]])
+    cells = np.array([[0, 1, 2, 0, 4], [3, 0, 0, 2, 1], [3, 0, 0, 3, 1], [5, 5, 5, 4, 0]])
     faces, t = _k_face_points(cells, 6)  # 5 cells along k
-    np.testing.assert_array_equal(faces, cells[[1, 2, 2]])
-    np.testing.assert_array_equal(t[:, 3], [0.0, 0.0, 1.0])
+    got = sorted(zip(map(tuple, faces.tolist()), t[:, 3].tolist(), strict=True))
+    want = sorted([
+        ((3, 0, 0, 2, 1), 0.0), ((3, 0, 0, 3, 1), 0.0), ((5, 5, 5, 4, 0), 0.0),  # first nodes
+        ((0, 1, 2, 0, 4), 1.0), ((3, 0, 0, 3, 1), 1.0), ((5, 5, 5, 4, 0), 1.0),  # last nodes
+    ])  # fmt: skip
+    assert got == want
     np.testing.assert_array_equal(np.delete(t, 3, axis=1), 0.5)
     assert len(_k_face_points(cells, 1)[0]) == 0  # one k node: no face
+    assert len(_k_face_points(cells[:0], 6)[0]) == 0  # no cell re-checked
 
 
 def test_lookup_side_fabric_nodes_refine_the_k_axis() -> None:
@@ -393,6 +399,13 @@ def test_lookup_side_fabric_nodes_refine_the_k_axis() -> None:
     own = Grid.from_spec({"k": {"values": [0.0, 0.3]}}, base=base)
     assert own.line_k.tolist() == pytest.approx(np.linspace(0.0, 0.3, 6).tolist())
     assert Grid.from_json(own.to_json()).digest == own.digest
+    # but a file's own unevenly spaced k nodes are kept (evenly spaced ones would drop
+    # those near k = 0)
+    uneven = Grid.from_spec({"k": {"values": [0.0, 0.07, 0.17, 0.31, 0.5]}}, base=base)
+    assert uneven.line_k.tolist() == [0.0, 0.07, 0.17, 0.31, 0.5]
+    assert uneven.k_line_nodes is None
+    with pytest.raises(ValueError, match="are not distinct"):
+        Grid.from_spec({"k": {"values": [0.0, 2e-12]}, "k_line": {"num": 6}})
     # no finer than the k axis, or one k node: the k axis itself
     for spec in ({"k": {"values": [0.0]}}, {"k_line": {"num": 3}}, {"k_line": {"num": 5}}):
         grid = Grid.from_spec(spec)

@@ -318,28 +318,25 @@ def _recheck_coordinates(tables, cell: np.ndarray) -> np.ndarray:
 
 def _k_face_coordinates(tables, cell: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The middles of ``cell``'s k faces checked with its re-check, in lookup coordinates,
-    worked out here: its first k node's face past the first cell along k, its last
-    node's face in the last cell, each with its projection on the no-patch face for a
-    cell on it; and which lie on the cell's first k node (outside the table, those do
-    not count; a point on the last node's face outside fails the cell)."""
+    worked out here, for a cell whose cell above along k is not re-checked: its first k
+    node's face past the first cell along k and its last node's face, each with its
+    projection on the no-patch face for a cell on it; and that they lie on faces
+    (outside the table, they do not count)."""
     nodes = tables.stages.landed[2]
-    n_k = len(nodes[3])
     mid = np.array([nd[i] if len(nd) == 1 else 0.5 * (nd[i] + nd[i + 1])
                     for nd, i in zip(nodes, cell, strict=True)])  # fmt: skip
-    out, on_first = [], []
-    for j, first in ((cell[3], True), (cell[3] + 1, False)):
-        if (first and cell[3] == 0) or (not first and cell[3] != n_k - 2):
+    out = []
+    for j in (cell[3], cell[3] + 1):
+        if j == 0:  # the k = 0 face: checked with the midpoints
             continue
         w = mid.copy()
         w[3] = nodes[3][j]
         out.append(w)
-        on_first.append(first)
         if cell[4] == 0 and len(nodes[4]) > 1 and nodes[4][0] == 0.0:
             wf = w.copy()
             wf[4] = 0.0
             out.append(wf)
-            on_first.append(True)  # on the no-patch face: does not count outside either
-    return np.array(out).reshape(-1, 5), np.array(on_first, dtype=bool)
+    return np.array(out).reshape(-1, 5), np.ones(len(out), dtype=bool)
 
 
 def _under_the_top_burst(tables, cell: np.ndarray, W: np.ndarray, bags: dict, bags_at) -> dict:
@@ -370,14 +367,16 @@ def test_rechecked_cells_are_graded_by_the_served_table(tables) -> None:
     ds = tables.dataset
     first, grade = ds["interpolation_grade"].values, ds["lookup_grade"].values
     rechecked = (first > ROUGH_GRADE) & (first <= 250)
-    # a re-checked cell's first k face grades the cell below too (the face it shares)
-    above = np.zeros_like(rechecked)
+    # a re-checked cell's k faces grade the cells beside it along k too (the faces they
+    # share); an unchecked cell is graded by those faces alone
+    above, below = np.zeros_like(rechecked), np.zeros_like(rechecked)
     above[:, :, :, :-1] = rechecked[:, :, :, 1:]
-    alone = ~rechecked & ~above
+    below[:, :, :, 1:] = rechecked[:, :, :, :-1]
+    alone = ~rechecked & ~above & ~below
     np.testing.assert_array_equal(grade[alone], first[alone])
-    below = ~rechecked & above
-    assert np.all(grade[below] >= first[below])
-    assert np.any(grade[below] > first[below])
+    beside = ~rechecked & (above | below) & (first != GRADE_UNCHECKED)
+    assert np.all(grade[beside] >= first[beside])
+    assert np.any(grade[beside] > first[beside])
     # the surplus mends a quarter of them (README: 26 %)
     assert 0.15 < np.mean(grade[rechecked] <= ROUGH_GRADE) < 0.6
     cells = np.argwhere(rechecked & ~above)  # graded by their own points alone
@@ -389,6 +388,7 @@ def test_rechecked_cells_are_graded_by_the_served_table(tables) -> None:
             break
         W = _recheck_coordinates(tables, cell)
         face = np.arange(len(W)) % (len(W) // 2) > 0  # each point, then its face points
+        on_k0_or_no_patch = len(W) > 2
         Wk, on_k = _k_face_coordinates(tables, cell)
         W, face = np.concatenate([W, Wk]), np.concatenate([face, on_k])
         bags = _under_the_top_burst(tables, cell, W, bags_at(tables, W), bags_at)
@@ -418,7 +418,7 @@ def test_rechecked_cells_are_graded_by_the_served_table(tables) -> None:
         )
         assert abs(g - min(np.ceil(GRADE_SCALE * ratio), 250)) <= 1, (cell, g, ratio)
         graded += 1
-        on_face += len(W) > 2
+        on_face += on_k0_or_no_patch
     assert graded >= 150
     assert on_face > 25
     assert outside >= 3

@@ -136,10 +136,9 @@ def recheck_points(
     if not len(face_cells):
         return got
     faced = _with_faces(tables, face_cells, _in_cells(nodes, face_cells, face_t))
-    # the points on their cell's first k node (the flag cell_midpoints gives the k = 0
-    # face's); a last cell's last-node face is an ordinary point of that cell
-    k = np.log(faced[1]["k"]) if tables.stages.log_sk[1] else faced[1]["k"]
-    faced[2][:, 0] |= np.abs(k - nodes[_K_AXIS][faced[0][:, _K_AXIS]]) <= 1e-12
+    # on a k face (flagged as the k = 0 face is, whose k_check 0 the surplus reads only
+    # from the midpoints' round): outside the table such a point does not count
+    faced[2][:, 0] = True
     return (
         np.concatenate([got[0], faced[0]]),
         {a: np.concatenate([got[1][a], faced[1][a]]) for a in got[1]},
@@ -153,8 +152,10 @@ _K_AXIS: int = 3
 
 def _k_face_points(cells: np.ndarray, n_k: int) -> tuple[np.ndarray, np.ndarray]:
     """The k faces of re-checked cells ``cells`` (their other coordinates at the cell's
-    middle): the first node's face of each cell past the first along k (a face it shares
-    with the cell below), and the last node's face of each last cell.
+    middle), each face once: the first node's face of each cell past the first along k
+    (a face it shares with the cell below), and the last node's face of each cell whose
+    cell above is not re-checked too, or that is the last (:func:`regrade_cells` grades
+    both cells of a face by it).
 
     A data chart sits at one k, often on a node (k = 0.1, 0.2, ... of the default
     grid's). The surplus makes the table exact at the midpoints, the re-check points lie
@@ -169,10 +170,14 @@ def _k_face_points(cells: np.ndarray, n_k: int) -> tuple[np.ndarray, np.ndarray]
     t : ndarray, shape (f, 5)
         The points' fractions of their cells (:func:`_in_cells`).
     """
-    if n_k < 2:
+    if n_k < 2 or not len(cells):
         return np.empty((0, 5), dtype=cells.dtype), np.empty((0, 5))
     lower = cells[cells[:, _K_AXIS] > 0]
-    upper = cells[cells[:, _K_AXIS] == n_k - 2]
+    above = cells.copy()
+    above[:, _K_AXIS] += 1
+    key = np.ravel_multi_index(cells.T, cells.max(axis=0) + 2)
+    has_above = np.isin(np.ravel_multi_index(above.T, cells.max(axis=0) + 2), key)
+    upper = cells[~has_above]  # the last cell's, or one whose cell above is not re-checked
     t = np.full((len(lower) + len(upper), 5), 0.5)
     t[: len(lower), _K_AXIS] = 0.0
     t[len(lower) :, _K_AXIS] = 1.0
@@ -370,14 +375,24 @@ def regrade_cells(
         The grades a lookup goes by (:func:`.interpolation.is_rough`).
     """
     grade = np.array(interpolation_grade, dtype=np.uint8)
-    g = _point_grades(served, points, faces, solved)[0]
+    g, idx = _point_grades(served, points, faces, solved)[:2]
     _cell_max(grade, cells, g)
-    # a point on a cell's first k node past the first grades the cell below too, whose
-    # face it is as well (:func:`_k_face_points`)
-    below = faces[:, 0] & (cells[:, _K_AXIS] > 0)
-    neighbours = cells[below].copy()
-    neighbours[:, _K_AXIS] -= 1
-    np.maximum.at(grade, tuple(neighbours.T), g[below])
+    inside = np.zeros(len(g), dtype=bool)
+    inside[idx] = True
+    # a point on a k face grades the other cell of that face too (:func:`_k_face_points`);
+    # an unchecked cell (away from the chart's range) is graded by its faces alone
+    k_nodes = served.stages.landed[2][_K_AXIS]
+    k = np.asarray(points["k"], dtype=np.float64)
+    k = np.log(k) if served.stages.log_sk[1] else k
+    j = cells[:, _K_AXIS]
+    for step, node in ((-1, j), (1, np.minimum(j + 1, len(k_nodes) - 1))):
+        on = faces[:, 0] & inside & (np.abs(k - k_nodes[node]) <= 1e-12)
+        other = cells[on].copy()
+        other[:, _K_AXIS] += step
+        ok = (other[:, _K_AXIS] >= 0) & (other[:, _K_AXIS] < grade.shape[_K_AXIS])
+        at = tuple(other[ok].T)
+        grade[at] = np.where(grade[at] == GRADE_UNCHECKED, 0, grade[at])
+        np.maximum.at(grade, at, g[on][ok])
     return grade
 
 

@@ -294,6 +294,9 @@ def _line_k_from_spec(spec: Any, k_axis: Axis) -> tuple[float, ...] | None:
         else:
             values = np.round(np.linspace(k[0], k[-1], num), 12)
         values[0], values[-1] = k[0], k[-1]
+        if np.any(np.diff(values) <= 0):
+            msg = f"{where}: {num} nodes over the k axis {k.tolist()} are not distinct"
+            raise ValueError(msg)
     else:
         try:
             values = np.asarray(spec["values"], dtype=np.float64)
@@ -382,8 +385,13 @@ class Grid:
             s_line = DEFAULT_SPEC["S_line"]
         s_nodes = None if s_line is None else _line_s_from_spec(s_line, axes[AXES.index("S")])
         k_line = merged.get("k_line")
-        if "k" in spec and "k_line" not in spec and isinstance(k_line, dict) and "values" in k_line:
-            k_line = DEFAULT_SPEC["k_line"]  # likewise for a file's own k axis
+        if "k" in spec and "k_line" not in spec:
+            # a file's own k axis: the default number of nodes over it where it is evenly
+            # spaced, else its own nodes (evenly spaced ones would drop them)
+            k_axis = axes[AXES.index("k")].array
+            steps = np.diff(k_axis)
+            even = k_axis.size < 3 or np.allclose(steps, steps[0], rtol=1e-9, atol=0.0)
+            k_line = DEFAULT_SPEC["k_line"] if even else None
         k_nodes = None if k_line is None else _line_k_from_spec(k_line, axes[AXES.index("k")])
         return cls(axes, xi, eta, s_nodes, k_nodes)
 
