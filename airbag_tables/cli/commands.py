@@ -392,7 +392,7 @@ def run_info(args: argparse.Namespace) -> ExitCode:
             f"  {name:<10} {a['from']:>8g} to {a['to']:<8g} {a['points']:3d} points, {a['scale']}"
         )
     s_ref = " (the S axis refined)" if tables.grid.s_line_nodes is not None else ""
-    k_ref = " (the k axis refined)" if tables.grid.k_line_nodes is not None else ""
+    k_ref = " (its own)" if tables.grid.k_line_nodes is not None else ""
     print(
         f"  lookup side: {lookup_nodes['xi']} xi, {lookup_nodes['S_line']} S{s_ref}, "
         f"{lookup_nodes['k_line']} k{k_ref}, {lookup_nodes['eta']} eta nodes"

@@ -15,8 +15,9 @@ A cell graded rough by its midpoint (:func:`.interpolation.rough_grade`) is then
 again at two re-check points and at its k faces (:func:`recheck_points`) and graded by
 the error of the table as a lookup serves it, the surplus added: that is its
 ``lookup_grade`` (a face's error grades both cells that share it), and a lookup solves
-the points of the cells still rough. Every other cell's ``lookup_grade``
-is its ``interpolation_grade``. The inversion's plane, which reads the table without
+the points of the cells still rough. Every other cell's ``lookup_grade`` is its
+``interpolation_grade``, raised where it shares a k face with a re-checked cell to that
+face's grade. The inversion's plane, which reads the table without
 the surplus, goes by ``interpolation_grade``.
 """
 

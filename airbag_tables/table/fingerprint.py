@@ -36,7 +36,7 @@ SIGNIFICANT_DIGITS: int = 10
 #: The probe grid: small, but crossing every regime of the model on each axis. Its
 #: lookup side takes the default grid's ``S_line`` rule (no refinement on these S
 #: nodes) and fabric nodes of its own (one more than its k axis, as the default grid
-#: has two more); the spec is hashed, so an edit here changes every table's fingerprint.
+#: has one more); the spec is hashed, so an edit here changes every table's fingerprint.
 PROBE_SPEC: dict[str, dict[str, Any]] = {
     "Q": {"values": [0.05, 0.4, 0.7, 1.2, 2.0, 3.0], "scale": "log"},
     "R": {"start": 0.08, "stop": 0.35, "num": 4, "scale": "log"},

@@ -472,7 +472,7 @@ class Grid:
 
     @property
     def line_k(self) -> np.ndarray:
-        """The lookup table's fabric nodes: the k axis, or finer where ``[k_line]`` says
+        """The lookup table's fabric nodes: the k axis, or its own where ``[k_line]`` says
         (the default grid's 6 over its 5). The burst threshold, the bounce line and the
         landed side are tabulated on them; the grid cubes on the k axis."""
         if self.k_line_nodes is not None:

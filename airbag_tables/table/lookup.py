@@ -324,8 +324,8 @@ class Tables:
         Every landed-side cell of the chart range (a corner with N in 2-26 g, the
         useful region inside) was checked at build time against a direct solve at its
         midpoint, and where the interpolation alone errs there by more than half the
-        lookup tolerance (:data:`.limits.LOOKUP_TOLERANCE`), at two more points, with
-        the check's correction added (:mod:`.check`). Points in the cells still above
+        lookup tolerance (:data:`.limits.LOOKUP_TOLERANCE`), at two more points and its
+        k faces, with the check's correction added (:mod:`.check`). Points in the cells still above
         half the tolerance are solved directly (``Source.SOLVED``); ``refine=False``
         returns their interpolated values as ``Source.ROUGH`` instead.
 

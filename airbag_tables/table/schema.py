@@ -25,7 +25,7 @@ SCHEMA_VERSION: int = 7
 GRID_DIMS: tuple[str, ...] = ("Q", "R", "S", "k", "burst_psi")
 #: Dimensions of the bounce line (one line along Q per (R, S_line, k_line, eta)): the
 #: lookup side's loading nodes ``S_line`` are the S axis refined at small S, its fabric
-#: nodes ``k_line`` the k axis refined (:mod:`.grid`).
+#: nodes ``k_line`` its own over the k axis's range (:mod:`.grid`).
 LINE_DIMS: tuple[str, ...] = ("R", "S_line", "k_line", "eta")
 #: Dimensions of the landed-side lookup table.
 LANDED_DIMS: tuple[str, ...] = ("xi", *LINE_DIMS)
@@ -123,8 +123,9 @@ class TableError(Exception):
 #: interpolation's largest error at the cell's check points over the tolerance
 #: (:data:`.limits.LOOKUP_TOLERANCE`), times ``GRADE_SCALE``, rounded up and at most
 #: ``GRADE_MAX``, or one of the two codes below; ``lookup_grade``, the same of the table
-#: as a lookup serves it (its surplus added) at the re-check points of a cell whose
-#: ``interpolation_grade`` is rough, and its ``interpolation_grade`` elsewhere.
+#: as a lookup serves it (its surplus added) at the re-check points and k faces of a
+#: cell whose ``interpolation_grade`` is rough (and at the faces it shares with such a
+#: cell along k), and its ``interpolation_grade`` elsewhere.
 GRADE_SCALE: int = 10
 #: The largest grade of a measured error (``GRADE_MAX / GRADE_SCALE`` tolerances).
 GRADE_MAX: int = 250
