@@ -240,26 +240,7 @@ def _line_s_from_spec(spec: Any, s_axis: Axis) -> tuple[float, ...] | None:
         mids = np.sqrt(a * b) if s_axis.scale == "log" else 0.5 * (a + b)
         values = np.sort(np.concatenate([s, np.round(mids, 12)]))
     else:
-        try:
-            values = np.asarray(spec["values"], dtype=np.float64)
-        except (TypeError, ValueError):
-            msg = f"{where}: `values` must be a list of numbers, got {spec['values']!r}"
-            raise ValueError(msg) from None
-        if values.ndim == 1 and values.size == s.size and np.array_equal(values, s):
-            return None  # the S axis itself (a one-node axis included)
-        if (
-            values.ndim != 1
-            or values.size < 2
-            or not np.all(np.isfinite(values))
-            or np.any(np.diff(values) <= 0)
-            or values[0] != s[0]
-            or values[-1] != s[-1]
-        ):
-            msg = (
-                f"{where}: values must increase strictly from the S axis's first value "
-                f"{float(s[0])!r} to its last {float(s[-1])!r}, got {values.tolist()}"
-            )
-            raise ValueError(msg)
+        return _listed_nodes(spec["values"], s_axis, where)
     return tuple(float(v) for v in values)
 
 
@@ -298,26 +279,34 @@ def _line_k_from_spec(spec: Any, k_axis: Axis) -> tuple[float, ...] | None:
             msg = f"{where}: {num} nodes over the k axis {k.tolist()} are not distinct"
             raise ValueError(msg)
     else:
-        try:
-            values = np.asarray(spec["values"], dtype=np.float64)
-        except (TypeError, ValueError):
-            msg = f"{where}: `values` must be a list of numbers, got {spec['values']!r}"
-            raise ValueError(msg) from None
-        if values.ndim == 1 and values.size == k.size and np.array_equal(values, k):
-            return None  # the k axis itself (a one-node axis included)
-        if (
-            values.ndim != 1
-            or values.size < 2
-            or not np.all(np.isfinite(values))
-            or np.any(np.diff(values) <= 0)
-            or values[0] != k[0]
-            or values[-1] != k[-1]
-        ):
-            msg = (
-                f"{where}: values must increase strictly from the k axis's first value "
-                f"{float(k[0])!r} to its last {float(k[-1])!r}, got {values.tolist()}"
-            )
-            raise ValueError(msg)
+        return _listed_nodes(spec["values"], k_axis, where)
+    return tuple(float(v) for v in values)
+
+
+def _listed_nodes(listed: Any, axis: Axis, where: str) -> tuple[float, ...] | None:
+    """A lookup-side axis's ``values`` (``[S_line]``, ``[k_line]``): strictly increasing
+    from ``axis``'s first value to its last; None where they are ``axis``'s own."""
+    a = axis.array
+    try:
+        values = np.asarray(listed, dtype=np.float64)
+    except (TypeError, ValueError):
+        msg = f"{where}: `values` must be a list of numbers, got {listed!r}"
+        raise ValueError(msg) from None
+    if values.ndim == 1 and values.size == a.size and np.array_equal(values, a):
+        return None  # the axis itself (a one-node axis included)
+    if (
+        values.ndim != 1
+        or values.size < 2
+        or not np.all(np.isfinite(values))
+        or np.any(np.diff(values) <= 0)
+        or values[0] != a[0]
+        or values[-1] != a[-1]
+    ):
+        msg = (
+            f"{where}: values must increase strictly from the {axis.name} axis's first value "
+            f"{float(a[0])!r} to its last {float(a[-1])!r}, got {values.tolist()}"
+        )
+        raise ValueError(msg)
     return tuple(float(v) for v in values)
 
 
