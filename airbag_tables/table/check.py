@@ -37,6 +37,7 @@ from .grid import AXES
 from .interpolation import Source, _stage_parallel, is_rechecked
 from .lookup import Tables
 from .schema import GRADE_FAILED, GRADE_MAX, GRADE_SCALE, GRADE_UNCHECKED, SURPLUS_DIMS
+from .stencil import _K_AXIS
 from .surplus import surplus_array
 
 #: Cells are checked where a corner's N lies in the chart range widened by this [g] on
@@ -147,10 +148,6 @@ def recheck_points(
     )
 
 
-#: The landed side's k axis among (xi, R, S, k, eta).
-_K_AXIS: int = 3
-
-
 def _k_face_points(cells: np.ndarray, n_k: int) -> tuple[np.ndarray, np.ndarray]:
     """The k faces of re-checked cells ``cells`` (their other coordinates at the cell's
     middle), each face once: the first node's face of each cell past the first along k
@@ -176,8 +173,8 @@ def _k_face_points(cells: np.ndarray, n_k: int) -> tuple[np.ndarray, np.ndarray]
     lower = cells[cells[:, _K_AXIS] > 0]
     above = cells.copy()
     above[:, _K_AXIS] += 1
-    key = np.ravel_multi_index(cells.T, cells.max(axis=0) + 2)
-    has_above = np.isin(np.ravel_multi_index(above.T, cells.max(axis=0) + 2), key)
+    dims = cells.max(axis=0) + 2  # room for the cell above the last
+    has_above = np.isin(np.ravel_multi_index(above.T, dims), np.ravel_multi_index(cells.T, dims))
     upper = cells[~has_above]  # the last cell's, or one whose cell above is not re-checked
     t = np.full((len(lower) + len(upper), 5), 0.5)
     t[: len(lower), _K_AXIS] = 0.0

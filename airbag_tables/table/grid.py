@@ -142,10 +142,7 @@ def _axis_from_spec(name: str, spec: Any) -> Axis:
         if missing:
             msg = f"{where}: give `values` or all of start, stop, num (missing {sorted(missing)})"
             raise ValueError(msg)
-        num = spec["num"]
-        if isinstance(num, bool) or not isinstance(num, int) or num < 1:
-            msg = f"{where}: `num` must be an integer >= 1, got {num!r}"
-            raise ValueError(msg)
+        num = _count(spec["num"], where, 1)
         start, stop = float(spec["start"]), float(spec["stop"])
         if scale == "log":
             if not (start > 0 and stop > 0):
@@ -178,6 +175,21 @@ def _axis_from_spec(name: str, spec: Any) -> Axis:
     return Axis(name, tuple(float(v) for v in values), scale)
 
 
+def _count(num: Any, where: str, low: int) -> int:
+    """``num`` of a grid axis's spec, checked: an integer >= ``low``."""
+    if isinstance(num, bool) or not isinstance(num, int) or num < low:
+        msg = f"{where}: `num` must be an integer >= {low}, got {num!r}"
+        raise ValueError(msg)
+    return num
+
+
+def _one_key(spec: Any, key: str, where: str) -> None:
+    """Check that a lookup-side axis's spec is a table with ``values`` or ``key`` alone."""
+    if not isinstance(spec, dict) or set(spec) - {"values", key} or len(spec) != 1:
+        msg = f"{where}: expected a table with `values` or `{key}`, got {spec!r}"
+        raise ValueError(msg)
+
+
 def _unit_nodes_from_spec(spec: Any, name: str = "xi") -> tuple[float, ...]:
     where = f"grid axis {name!r}"
     if not isinstance(spec, dict):
@@ -186,10 +198,7 @@ def _unit_nodes_from_spec(spec: Any, name: str = "xi") -> tuple[float, ...]:
     if "values" in spec:
         xi = np.asarray(spec["values"], dtype=np.float64)
     else:
-        num, power = spec.get("num"), float(spec.get("power", 1.0))
-        if isinstance(num, bool) or not isinstance(num, int) or num < 2:
-            msg = f"{where}: `num` must be an integer >= 2, got {num!r}"
-            raise ValueError(msg)
+        num, power = _count(spec.get("num"), where, 2), float(spec.get("power", 1.0))
         if not power > 0:
             msg = f"{where}: `power` must be > 0, got {power!r}"
             raise ValueError(msg)
@@ -220,9 +229,7 @@ def _line_s_from_spec(spec: Any, s_axis: Axis) -> tuple[float, ...] | None:
     (the whole S axis halved below 4.5, cubes included, built in 122 s instead of
     103 s)."""
     where = "grid axis 'S_line'"
-    if not isinstance(spec, dict) or set(spec) - {"values", "refine_below"} or len(spec) != 1:
-        msg = f"{where}: expected a table with `values` or `refine_below`, got {spec!r}"
-        raise ValueError(msg)
+    _one_key(spec, "refine_below", where)
     s = s_axis.array
     if "refine_below" in spec:
         top = spec["refine_below"]
@@ -259,15 +266,10 @@ def _line_k_from_spec(spec: Any, k_axis: Axis) -> tuple[float, ...] | None:
     the default lookup solves 16.1 -> 12.4 -> 10.2 % of them. A full build took 97.6 ->
     112.1 -> 122.0 s: 7 is over the 2 minutes a build may take."""
     where = "grid axis 'k_line'"
-    if not isinstance(spec, dict) or set(spec) - {"values", "num"} or len(spec) != 1:
-        msg = f"{where}: expected a table with `values` or `num`, got {spec!r}"
-        raise ValueError(msg)
+    _one_key(spec, "num", where)
     k = k_axis.array
     if "num" in spec:
-        num = spec["num"]
-        if isinstance(num, bool) or not isinstance(num, int) or num < 1:
-            msg = f"{where}: `num` must be an integer >= 1, got {num!r}"
-            raise ValueError(msg)
+        num = _count(spec["num"], where, 1)
         if k.size < 2 or num <= k.size:  # no finer than the k axis: the k axis
             return None
         if k_axis.scale == "log":
