@@ -49,7 +49,17 @@ COMMANDS: dict[str, list[str]] = {
         "-c",
         "import airbag_tables as ab; ab.open_tables().lookup(1.2, 0.2, 12.0)",
     ],
-    # the table read and packed in every process, as on a first open (no packed cache)
+    # a first open: an empty cache folder, into which the table is packed
+    "the same, a first open (empty cache)": [
+        sys.executable,
+        "-c",
+        "import os, tempfile\n"
+        "with tempfile.TemporaryDirectory() as d:\n"
+        "    os.environ['AIRBAG_TABLES_CACHE'] = d\n"
+        "    import airbag_tables as ab\n"
+        "    ab.open_tables().lookup(1.2, 0.2, 12.0)",
+    ],
+    # the table read and packed in every process (a temporary file, removed at once)
     "the same, the packed cache off": [
         sys.executable,
         "-c",
@@ -68,6 +78,7 @@ TARGETS = {
     "airbag invert": "1.5x",
     "airbag design": "2 s",
     "open_tables + one lookup (Python)": "250 MB",
+    "the same, a first open (empty cache)": "250 MB",
     "the same, the packed cache off": "250 MB",
 }
 

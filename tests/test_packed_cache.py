@@ -3,8 +3,10 @@ table, the cache file or the code is read and packed afresh."""
 
 from __future__ import annotations
 
+import contextlib
 import os
 import shutil
+import tempfile
 import time
 from pathlib import Path
 
@@ -44,8 +46,31 @@ def copy(tmp_path) -> Path:
     return _aged_copy(tmp_path / "t.h5")
 
 
+@pytest.fixture(autouse=True)
+def reads(monkeypatch) -> list[Path]:
+    """The tables read (not mapped from the cache) by ``open_tables`` in a test."""
+    from airbag_tables.table import lookup
+
+    seen: list[Path] = []
+    real = lookup.open_lookup_arrays
+
+    def counted(path):
+        seen.append(Path(path))
+        return real(path)
+
+    monkeypatch.setattr(lookup, "open_lookup_arrays", counted)
+    return seen
+
+
 def _mapped(tables) -> bool:
     return isinstance(tables._land[0].base, np.memmap)
+
+
+def _hit(path: Path, reads: list[Path]) -> bool:
+    """Whether opening ``path`` now maps the cache's file without reading the table."""
+    before = len(reads)
+    tables = open_tables(path)
+    return len(reads) == before and _mapped(tables)
 
 
 def _arrays(tables) -> list[np.ndarray]:
@@ -74,14 +99,16 @@ def _signatures() -> int:
     )
 
 
-def test_a_second_open_maps_the_same_arrays_and_lookups(copy, folder, monkeypatch) -> None:
+def test_a_second_open_maps_the_same_arrays_and_lookups(copy, folder, reads) -> None:
     first = open_tables(copy)
-    assert not _mapped(first)
+    assert reads == [copy]
+    assert _mapped(first)  # packed into the cache's file as it was read, and mapped
     assert len(list(folder.glob("*.pack"))) == 1
     pts = _points(first, 5000, seed=3)
     want = {refine: first.lookup(*pts, refine=refine) for refine in (False, True)}
     compiled = _signatures()
     second = open_tables(copy)
+    assert reads == [copy]
     assert _mapped(second)
     assert second.attrs == first.attrs
     for a, b in zip(_arrays(second), _arrays(first), strict=True):
@@ -101,18 +128,20 @@ def test_a_second_open_maps_the_same_arrays_and_lookups(copy, folder, monkeypatc
     assert np.array_equal(second.lookup(*pts).N, want[True].N, equal_nan=True)
 
 
-def test_a_changed_table_is_read_again(copy, folder) -> None:
+def test_a_changed_table_is_read_again(copy, folder, reads) -> None:
     # one landed node's N rewritten in place (same size and inode): the next open packs
     # the new number, log(N + 1) as float32
     open_tables(copy)
+    assert _hit(copy, reads)
     tables = open_tables(copy)
-    assert _mapped(tables)
     land, ok = tables._land[:2]
     node = tuple(int(i) for i in np.argwhere(ok)[len(np.argwhere(ok)) // 2])
     with h5py.File(copy, "r+") as f:
         f["N_landed"][node] = 7.5
     again = open_tables(copy)
-    assert not _mapped(again)  # and not cached: modified just now
+    assert reads == [copy, copy]
+    assert not list(folder.glob("*.partial"))
+    assert not _hit(copy, reads)  # and not cached: modified just now
     assert again._land[0][node][0] == np.float32(np.log(8.5))
     assert land[node][0] != again._land[0][node][0]
     _age(copy)
@@ -128,46 +157,47 @@ def test_a_changed_table_is_read_again(copy, folder) -> None:
         open_tables(copy)
 
 
-def test_each_part_of_the_key_is_seen(copy, tmp_path, folder) -> None:
+def test_each_part_of_the_key_is_seen(copy, tmp_path, folder, reads) -> None:
     open_tables(copy)
-    assert _mapped(open_tables(copy))
+    assert _hit(copy, reads)
     # the same bytes and times, another inode and change time: a build's rename
     other = tmp_path / "other.h5"
     shutil.copy2(copy, other)
     os.replace(other, copy)
-    assert not _mapped(open_tables(copy))
+    assert not _hit(copy, reads)
     _age(copy)
     open_tables(copy)
-    assert _mapped(open_tables(copy))
+    assert _hit(copy, reads)
     # rewritten in place with its modification time set back: the change time moves
     st = copy.stat()
     copy.write_bytes(copy.read_bytes())
     os.utime(copy, ns=(st.st_atime_ns, st.st_mtime_ns))
     assert copy.stat().st_mtime_ns == st.st_mtime_ns
-    assert not _mapped(open_tables(copy))
+    assert not _hit(copy, reads)
 
 
-def test_a_table_replaced_while_it_is_read_is_not_cached(copy, tmp_path, folder) -> None:
+def test_a_table_replaced_while_it_is_read_is_not_cached(copy, tmp_path, folder, reads) -> None:
     # the build's atomic rename lands between the read and the write of the cache
     edited = _aged_copy(tmp_path / "edited.h5")
     with h5py.File(edited, "r+") as f:
         f.attrs["fingerprint"] = "0" * 16
     _age(edited)
 
+    @contextlib.contextmanager
     def read():
         with open_lookup_arrays(copy) as (arrays, attrs):
-            got = packed.pack(arrays, Grid.from_json(attrs["grid_spec"])), attrs
+            yield packed.pack_items(arrays, Grid.from_json(attrs["grid_spec"])), attrs
         os.replace(edited, copy)
-        return got
 
-    packed.cached_pack(copy, read, folder)
-    assert not list(folder.glob("*.pack"))
+    arrays, _ = packed.cached_pack(copy, read, folder)
+    assert isinstance(arrays["land"].base, np.memmap)  # from a temporary file, removed
+    assert not list(folder.glob("*"))
     assert open_tables(copy).fingerprint == "0" * 16
-    assert _mapped(open_tables(copy))
+    assert _hit(copy, reads)
 
 
 @pytest.mark.parametrize("damage", ["truncated", "foreign", "empty"])
-def test_a_bad_cache_file_is_ignored_and_replaced(copy, folder, damage) -> None:
+def test_a_bad_cache_file_is_ignored_and_replaced(copy, folder, damage, reads) -> None:
     want = open_tables(copy).lookup(*_points(open_tables(copy), 500, seed=5))
     (file,) = folder.glob("*.pack")
     data = file.read_bytes()
@@ -175,31 +205,45 @@ def test_a_bad_cache_file_is_ignored_and_replaced(copy, folder, damage) -> None:
         {"truncated": data[: len(data) // 2], "foreign": b"x" * 4096, "empty": b""}[damage]
     )
     tables = open_tables(copy)
-    assert not _mapped(tables)
+    assert len(reads) == 2  # read again, not mapped from the damaged file
     got = tables.lookup(*_points(tables, 500, seed=5))
     assert np.array_equal(got.N, want.N, equal_nan=True)
-    assert _mapped(open_tables(copy))  # written again
+    assert _hit(copy, reads)  # written again
 
 
-def test_another_version_of_the_code_packs_afresh(copy, folder, monkeypatch) -> None:
+def test_another_version_of_the_code_packs_afresh(copy, folder, monkeypatch, reads) -> None:
     open_tables(copy)
-    assert _mapped(open_tables(copy))
+    assert _hit(copy, reads)
     monkeypatch.setattr(packed, "code_digest", lambda: "another version")
-    assert not _mapped(open_tables(copy))
-    assert _mapped(open_tables(copy))
+    assert not _hit(copy, reads)
+    assert _hit(copy, reads)
 
 
-def test_the_cache_off_or_unwritable(copy, tmp_path, monkeypatch) -> None:
+def test_the_cache_off_or_unwritable(copy, tmp_path, monkeypatch, reads) -> None:
+    # the arrays are packed into a temporary file, mapped and the file removed at once
+    temporary = tmp_path / "tmp"
+    temporary.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(temporary))
+    want = open_tables(copy).lookup(*_points(open_tables(copy), 500, seed=7)).N
     monkeypatch.setenv(CACHE_ENV_VAR, "off")
-    open_tables(copy)
-    assert not _mapped(open_tables(copy))
-    assert not list(tmp_path.rglob("*.pack"))
+    tables = open_tables(copy)
+    assert not _hit(copy, reads)
+    assert _mapped(tables)
+    assert not list(temporary.iterdir())
     blocker = tmp_path / "a file"
     blocker.write_text("")
     monkeypatch.setenv(CACHE_ENV_VAR, str(blocker / "cache"))  # cannot be made
     tables = open_tables(copy)
+    assert _mapped(tables)
+    assert not list(temporary.iterdir())
+    assert not list((tmp_path / "cache").glob("*.partial"))
+    # nowhere to write: packed in memory, the same numbers
+    monkeypatch.setattr(tempfile, "tempdir", str(blocker / "tmp"))
+    tables = open_tables(copy)
     assert not _mapped(tables)
-    assert np.isfinite(tables.lookup(1.2, 0.2, 12.0).N)
+    got = tables.lookup(*_points(tables, 500, seed=7)).N
+    assert np.array_equal(got, want, equal_nan=True)
+    assert np.isfinite(got).mean() > 0.2
 
 
 @pytest.mark.parametrize("error", [OSError(28, "No space left on device"), KeyboardInterrupt])
@@ -234,3 +278,22 @@ def test_the_folder_keeps_the_most_recently_used(tmp_path, folder, monkeypatch) 
     open_tables(tables[3])  # the write prunes all but itself and the most recent
     assert set(folder.glob("*")) == {files[0], *(set(folder.glob("*.pack")) - set(files))}
     assert len(list(folder.glob("*.pack"))) == 2
+
+
+@pytest.mark.parametrize("cache", ["on", "off"])
+def test_a_first_open_holds_one_packed_array_at_a_time(copy, folder, monkeypatch, cache) -> None:
+    # numpy's allocations as tracemalloc counts them; a mapped file's pages are not
+    import tracemalloc
+
+    if cache == "off":
+        monkeypatch.setenv(CACHE_ENV_VAR, "off")
+    total = sum(a.nbytes for a in _arrays(open_tables(packaged_table())))
+    tracemalloc.start()
+    try:
+        tables = open_tables(copy)
+        _, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    largest = tables._land[0].nbytes
+    assert _mapped(tables)
+    assert largest < peak < largest + 0.2 * total  # every array at once: ``total``

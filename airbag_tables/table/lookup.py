@@ -32,9 +32,10 @@ that meet design targets: first on the table, then polished by direct solves.
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import math
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, NamedTuple
@@ -64,7 +65,7 @@ from .interpolation import (
     is_rough,
 )
 from .location import default_table
-from .packed import cached_pack, pack
+from .packed import cached_pack, pack, pack_items
 from .schema import (
     GRADE_UNCHECKED,
     LOOKUP_LAYOUT,
@@ -612,9 +613,11 @@ def open_tables(path: str | Path | None = None) -> Tables:
     else:
         p = Path(path)
 
-    def read() -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+    @contextlib.contextmanager
+    def read() -> Iterator[tuple[Iterator[tuple[str, np.ndarray]], dict[str, Any]]]:
         with open_lookup_arrays(p) as (arrays, attrs):  # the landed side chunk by chunk
-            return pack(arrays, Grid.from_json(attrs["grid_spec"])), attrs
+            yield pack_items(arrays, Grid.from_json(attrs["grid_spec"])), attrs
 
-    # mapped from the per-user cache when it holds this file's packed arrays (.packed)
+    # mapped from the per-user cache when it holds this file's packed arrays, else
+    # packed into it (or a temporary file) one array at a time and mapped (.packed)
     return Tables(*cached_pack(p, read), p)

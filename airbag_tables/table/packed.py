@@ -10,7 +10,10 @@ inflated, then converted), and the packed arrays (78 MB) are the bulk of its mem
 So :func:`cached_pack` writes the packed arrays of a table file once to the per-user
 cache (:func:`.location.pack_cache_dir`), and later opens map that file into memory
 (``numpy.memmap``, copy on write) instead of reading the table: the open then costs
-milliseconds, and a process holds only the pages its lookups touch.
+milliseconds, and a process holds only the pages its lookups touch. The first open
+writes each array to the file as :func:`pack_items` packs it and then maps the file
+too, so it holds one packed array at a time (37 MB, not 78); with the cache off the
+file is a temporary one, removed as soon as it is mapped.
 
 A cache file is named by a digest of its key (:func:`table_key`): the table's resolved
 path, size, modification and change times and inode, and a digest of this package's
@@ -27,11 +30,12 @@ read and packed as without it, with the same numbers bit for bit. Not seen: a ta
 rewritten in place with its size and modification time set back by hand
 (``rsync --inplace --times``); ``AIRBAG_TABLES_CACHE=off`` reads every table afresh.
 
-Cache file layout (native byte order): the 8 bytes :data:`MAGIC`, a little-endian
-uint64 header length, the header (UTF-8 JSON: the key, the table's attributes and,
-per array, its name, dtype, shape and byte offset from the data start), then, from the
-first multiple of :data:`ALIGN` after the header, each array's bytes at its offset (a
-multiple of :data:`ALIGN`), up to the end of the file.
+Cache file layout (native byte order): the 8 bytes :data:`MAGIC`, the header's byte
+offset and length (little-endian uint64 each), zeros up to :data:`ALIGN`, where the
+data start; each array's bytes at its offset from there (a multiple of :data:`ALIGN`);
+then the header, up to the end of the file (UTF-8 JSON: the key, the table's
+attributes, per array its name, dtype, shape and offset, and the data's length). The
+header comes last because the arrays are written before all of them are known.
 """
 
 from __future__ import annotations
@@ -46,6 +50,7 @@ import sys
 import tempfile
 import time
 from collections.abc import Callable, Iterator, Mapping
+from contextlib import AbstractContextManager
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, BinaryIO
 
@@ -65,11 +70,13 @@ if TYPE_CHECKING:
 Packed = tuple[dict[str, np.ndarray], dict[str, Any]]
 
 #: First bytes of a cache file (the layout's version in its last byte).
-MAGIC: bytes = b"ABPACK\x00\x02"
-#: Bytes before the header: the magic and the header's length.
-_PREFIX: int = len(MAGIC) + 8
+MAGIC: bytes = b"ABPACK\x00\x03"
+#: Bytes before the data: the magic, the header's offset and its length.
+_PREFIX: int = len(MAGIC) + 16
 #: Alignment of each array in a cache file [bytes] (a cache line; numpy needs 16).
 ALIGN: int = 64
+#: Where a packed file's arrays start [bytes].
+_DATA_START: int = ALIGN
 #: Cache files kept in the folder, the most recently used (78 MB each for the default
 #: grid); the others are removed when unused for :data:`GRACE_SECONDS`.
 MAX_FILES: int = 4
@@ -120,19 +127,49 @@ def pack(arrays: Mapping[str, Any], grid: Grid) -> dict[str, np.ndarray]:
     dict of ndarray
         By the names of :data:`NAMES`, each C-contiguous and writable.
     """
-    out: dict[str, np.ndarray] = {}
+    return dict(pack_items(arrays, grid))
+
+
+def pack_items(arrays: Mapping[str, Any], grid: Grid) -> Iterator[tuple[str, np.ndarray]]:
+    """:func:`pack`'s arrays one at a time, in the order of :data:`NAMES`.
+
+    The generator keeps no packed array once it has yielded it, so a caller that writes
+    each to a file (:func:`cached_pack`) holds at most one of them in memory: the landed
+    side's 37 MB of the default table, not all 78 MB.
+
+    Parameters
+    ----------
+    arrays : mapping
+        As :func:`pack`.
+    grid : Grid
+        The table's grid.
+
+    Yields
+    ------
+    (str, ndarray)
+        A name of :data:`NAMES` and its C-contiguous, writable array.
+    """
     # stage 0: log of the burst threshold b* over (R, S_line, k), dummy first and last axes
     lbt = np.log(np.asarray(arrays["burst_threshold_psi"], dtype=np.float64))
-    out["bt"], out["bt_ok"] = _stage(lbt[None, ..., None, None])
+    values, ok = _stage(lbt[None, ..., None, None])
+    yield "bt", values
+    yield "bt_ok", ok
     # stage 1: log Q of the bounce line over (R, S_line, k, eta), a dummy first axis
     lqb = np.log(np.asarray(arrays["Q_bounce"], dtype=np.float64))
-    out["qb"], out["qb_ok"] = _stage(lqb[None, ..., None])
+    values, ok = _stage(lqb[None, ..., None])
+    yield "qb", values
+    yield "qb_ok", ok
     # each line's own bounce line and the xi nodes' stencils, for the per-line read of
     # mixed stencils
     q_min = grid.axis("Q").values[0]
-    out["lines_lqb"] = lines_log_bounce(arrays["Q_bounce"], q_min)
-    out["mixed"] = mixed_blocks(out["lines_lqb"], math.log(q_min))
-    out["xi_index"], out["xi_weights"] = xi_stencils(np.asarray(grid.xi, dtype=np.float64))
+    lines = np.ascontiguousarray(lines_log_bounce(arrays["Q_bounce"], q_min))
+    yield "lines_lqb", lines
+    yield "mixed", np.ascontiguousarray(mixed_blocks(lines, math.log(q_min)))
+    for name, array in zip(
+        ("xi_index", "xi_weights"), xi_stencils(np.asarray(grid.xi, dtype=np.float64)), strict=True
+    ):
+        yield name, np.ascontiguousarray(array)
+    del values, ok, lines
     # stage 2: the landed side over (xi, R, S_line, k, eta); only one-stroke landings
     # count. Packed one (k, eta) at a time, the file's chunk (every xi, R, S_line): the
     # stored arrays, read from the open file chunk by chunk, and the float64
@@ -141,21 +178,25 @@ def pack(arrays: Mapping[str, Any], grid: Grid) -> dict[str, np.ndarray]:
     status = arrays["status_landed"]
     shape = tuple(status.shape)
     land = np.empty((*shape, len(LOOKUP_VARS)), dtype=np.float32)
-    ok = np.empty(shape, dtype=bool)
+    land_ok = np.empty(shape, dtype=bool)
     for key in _k_eta_chunks(len(shape) - 2, *shape[-2:]):
         landed = landed_values(arrays, key)
         landed[np.asarray(status[key]) != Status.LANDED] = np.nan
-        land[key], ok[key] = _stage(to_smooth(landed))
-    out["land"], out["land_ok"] = land, ok
+        land[key], land_ok[key] = _stage(to_smooth(landed))
+    yield "land", land
+    del land
+    yield "land_ok", land_ok
+    del land_ok
     # the checked error of every landed-side cell, and the interpolation's own (the
     # inversion's plane, read without the surplus)
     cells = _shape(grid, "lookup_grade")
     for name, stored in (("grade", "lookup_grade"), ("plain_grade", "interpolation_grade")):
-        out[name] = (
+        grade = (
             np.ascontiguousarray(arrays[stored], dtype=np.uint8)
             if stored in arrays
             else np.full(cells, GRADE_UNCHECKED, dtype=np.uint8)
         )
+        yield name, grade
     # the interpolation's error at the check points, added back inside each cell
     # (.surplus); read one (k, eta) check point at a time, the file's chunk; none for a
     # table being built (a first axis of length 0)
@@ -170,8 +211,7 @@ def pack(arrays: Mapping[str, Any], grid: Grid) -> dict[str, np.ndarray]:
             surplus[key] = np.asarray(stored[key], dtype=np.float32)
     else:
         surplus = np.full((0, 1, 1, 1, 1, len(LOOKUP_VARS)), np.nan, dtype=np.float32)
-    out["surplus"] = surplus
-    return {name: np.ascontiguousarray(out[name]) for name in NAMES}
+    yield "surplus", surplus
 
 
 def _shape(grid: Grid, variable: str) -> tuple[int, ...]:
@@ -271,42 +311,40 @@ def _aligned(offset: int) -> int:
     return -(-offset // ALIGN) * ALIGN
 
 
-def _header(f: BinaryIO) -> tuple[dict[str, Any], int] | None:
-    """The header of the open cache file ``f`` with its ``data_start``, and the file's
-    size; None when it is not a cache file."""
+def _header(f: BinaryIO) -> dict[str, Any] | None:
+    """The header of the open cache file ``f``; None when it is not a whole cache file
+    (its size is not the header's end)."""
     try:
         head = f.read(_PREFIX)
         if len(head) != _PREFIX or head[: len(MAGIC)] != MAGIC:
             return None
-        length = int.from_bytes(head[len(MAGIC) :], "little")
+        at = int.from_bytes(head[len(MAGIC) : len(MAGIC) + 8], "little")
+        length = int.from_bytes(head[len(MAGIC) + 8 :], "little")
+        if at < _DATA_START or os.fstat(f.fileno()).st_size != at + length:
+            return None
+        f.seek(at)
         header = json.loads(f.read(length))
-        header["data_start"] = _aligned(_PREFIX + length)
-        return header, os.fstat(f.fileno()).st_size
-    except (OSError, ValueError):
+        return header if header["data_bytes"] <= at - _DATA_START else None
+    except (OSError, ValueError, KeyError, TypeError):
         return None
 
 
-def _load(key: Mapping[str, Any], folder: Path) -> Packed | None:
-    """The arrays and attributes mapped from ``key``'s cache file, or None when there is
-    none or it is not a whole, consistent one; a hit marks the file used."""
+def _map(path: Path, key: Mapping[str, Any] | None) -> Packed | None:
+    """The arrays and attributes mapped from the packed file ``path`` (copy on write),
+    or None when it is not a whole, consistent one (or, given ``key``, not that key's)."""
     from .grid import Grid
 
-    path = cache_file(key, folder)
     try:
         # the header and the data from one open file
         with open(path, "rb") as f:
-            got = _header(f)
-            if got is None:
-                return None
-            header, size = got
-            start = header["data_start"]
-            if header["key"] != key or size != start + header["data_bytes"]:
+            header = _header(f)
+            if header is None or (key is not None and header["key"] != dict(key)):
                 return None
             mapped = np.memmap(f, dtype=np.uint8, mode="c")
         arrays = {}
         for name, dtype, shape, offset in header["arrays"]:
             dt = np.dtype(dtype)
-            at = start + offset
+            at = _DATA_START + offset
             view = mapped[at : at + math.prod(shape) * dt.itemsize].view(dt).reshape(shape)
             arrays[name] = np.asarray(view)  # an ndarray on the mapping, as numba takes it
         attrs = header["attrs"]
@@ -314,47 +352,58 @@ def _load(key: Mapping[str, Any], folder: Path) -> Packed | None:
             return None
     except (OSError, ValueError, KeyError, TypeError):
         return None
-    with contextlib.suppress(OSError):
-        os.utime(path)  # most recently used (the pruning keeps these)
     return arrays, attrs
 
 
-def _store(key: Mapping[str, Any], folder: Path, arrays: Mapping[str, np.ndarray],
-           attrs: Mapping[str, Any]) -> None:  # fmt: skip
-    """Write ``key``'s cache file: a temporary file, flushed to the disk, then renamed
-    into place, so that no process maps a partial one (not even after a crash)."""
-    entries, offset = [], 0
-    for name in NAMES:
-        offset = _aligned(offset)
-        entries.append([name, arrays[name].dtype.str, list(arrays[name].shape), offset])
-        offset += arrays[name].nbytes
-    header = {"key": dict(key), "attrs": dict(attrs), "arrays": entries, "data_bytes": offset}
-    try:
-        text = json.dumps(header).encode()
-    except (TypeError, ValueError):  # attributes JSON cannot hold
-        return
-    start = _aligned(_PREFIX + len(text))
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=folder, suffix=".partial")
-    except OSError:
-        return
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(MAGIC + len(text).to_bytes(8, "little") + text)
-            for name, _, _, at in entries:
-                f.write(b"\0" * (start + at - f.tell()))
-                f.write(np.ascontiguousarray(arrays[name]).data)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, cache_file(key, folder))
-    except BaseException as exc:  # an interrupt too: no partial file is left
+def _load(key: Mapping[str, Any], folder: Path) -> Packed | None:
+    """The arrays and attributes mapped from ``key``'s cache file, or None when there is
+    none or it is not a whole, consistent one; a hit marks the file used."""
+    path = cache_file(key, folder)
+    got = _map(path, key)
+    if got is not None:
         with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        if isinstance(exc, OSError):
-            return
-        raise
-    _prune(folder, cache_file(key, folder))
+            os.utime(path)  # most recently used (the pruning keeps these)
+    return got
+
+
+def _write(f: BinaryIO, items: Iterator[tuple[str, np.ndarray]], text: str) -> None:
+    """Write a packed file to the open, empty ``f``: each array of ``items`` as it comes
+    (so that only one is in memory at a time), then the header, whose JSON (without its
+    ``arrays`` and ``data_bytes``) is ``text``."""
+    f.write(b"\0" * _DATA_START)
+    entries, offset = [], 0
+    for name, array in items:
+        offset = _aligned(offset)
+        f.seek(_DATA_START + offset)
+        f.write(array.data)
+        entries.append([name, array.dtype.str, list(array.shape), offset])
+        offset += array.nbytes
+        del array  # the next array is packed without this one
+    at = _DATA_START + _aligned(offset)
+    f.seek(at)
+    whole = f'{text[:-1]}, "arrays": {json.dumps(entries)}, "data_bytes": {offset}}}'.encode()
+    f.write(whole)
+    f.seek(0)
+    f.write(MAGIC + at.to_bytes(8, "little") + len(whole).to_bytes(8, "little"))
+    f.flush()
+
+
+def _partial(folder: Path | None) -> tuple[int, Path] | None:
+    """A new temporary file for a packed file: in ``folder`` (the cache's), else (None,
+    or a folder that cannot be written) in the system's temporary folder; None when
+    neither can be made."""
+    if folder is not None:
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+            fd, name = tempfile.mkstemp(dir=folder, suffix=".partial")
+            return fd, Path(name)
+        except OSError:
+            pass
+    try:
+        fd, name = tempfile.mkstemp(prefix="airbag_tables-", suffix=".partial")
+    except OSError:
+        return None
+    return fd, Path(name)
 
 
 def _prune(folder: Path, keep: Path) -> None:
@@ -373,16 +422,28 @@ def _prune(folder: Path, keep: Path) -> None:
                 path.unlink()
 
 
-def cached_pack(table: Path, read: Callable[[], Packed], folder: Path | None = None) -> Packed:
+#: What :func:`cached_pack` reads a table with: a context manager giving the arrays one
+#: at a time (:func:`pack_items`) and the table's global attributes, the file open.
+Reader = Callable[[], AbstractContextManager[tuple[Iterator[tuple[str, np.ndarray]], dict]]]
+
+
+def cached_pack(table: Path, read: Reader, folder: Path | None = None) -> Packed:
     """A table's packed arrays and attributes: mapped from the cache, or read and cached.
+
+    On a miss the arrays are written to a new file as they are packed, one at a time,
+    and then mapped from it: the file becomes the cache's (renamed into place) when the
+    table did not change while it was read, else, as with the cache off, it is a
+    temporary file, removed at once (the mapping stays until the arrays are freed). So a
+    first open holds at most one packed array in memory, not all of them; where no
+    temporary file can be made, the arrays are packed in memory.
 
     Parameters
     ----------
     table : Path
         The table file.
     read : callable
-        Reads, checks and packs the table: ``read() -> (arrays, attrs)`` (its errors
-        propagate).
+        Opens, checks and reads the table (its errors propagate): ``with read() as
+        (items, attrs)`` gives :func:`pack_items` of the open file and its attributes.
     folder : Path, optional
         The cache folder; :func:`.location.pack_cache_dir` when omitted (None there:
         the cache is off).
@@ -399,12 +460,62 @@ def cached_pack(table: Path, read: Callable[[], Packed], folder: Path | None = N
         got = _load(key, folder)
         if got is not None:
             return got
-    arrays, attrs = read()
-    # cached only when the table did not change while it was read, and not just now
+    with read() as (items, attrs):
+        try:
+            text = json.dumps({"key": dict(key or {}), "attrs": dict(attrs)})
+        except (TypeError, ValueError):  # attributes JSON cannot hold: nothing written
+            return dict(items), attrs
+        partial = _partial(folder if key is not None else None)
+        if partial is None:
+            return dict(items), attrs
+        fd, tmp = partial
+        try:
+            with os.fdopen(fd, "w+b") as f:
+                _write(f, items, text)
+                cache = key is not None and tmp.parent == folder
+                if cache:
+                    os.fsync(f.fileno())  # on the disk before the rename
+        except OSError:  # a full disk: read again, packing in memory
+            tmp.unlink(missing_ok=True)
+            cache = None
+        except BaseException:  # an interrupt too: no partial file is left
+            tmp.unlink(missing_ok=True)
+            raise
+    if cache is None:
+        with read() as (items, attrs):
+            return dict(items), attrs
+    return _place(tmp, cache, resolved, key, folder)
+
+
+def _place(tmp: Path, cache: bool, table: Path, key: Mapping[str, Any] | None,
+           folder: Path | None) -> Packed:  # fmt: skip
+    """Map the packed file ``tmp`` just written, renamed into the cache when ``cache``
+    and the table did not change while it was read and was not modified just now
+    (:data:`RACY_SECONDS`); else mapped and removed."""
+    path = tmp
     if (
-        key is not None
-        and table_key(resolved) == key
+        cache
+        and key is not None
+        and folder is not None
+        and table_key(table) == key
         and time.time() - key["mtime_ns"] * 1e-9 > RACY_SECONDS
     ):
-        _store(key, folder, arrays, attrs)
-    return arrays, attrs
+        try:
+            os.replace(tmp, cache_file(key, folder))
+            path = cache_file(key, folder)
+        except OSError:
+            pass
+        except BaseException:
+            tmp.unlink(missing_ok=True)
+            raise
+    try:
+        got = _map(path, key if path != tmp else None)
+    finally:
+        if path == tmp:
+            tmp.unlink(missing_ok=True)
+    if got is None:  # the file as written did not map back: unexpected
+        msg = f"the packed arrays written to {str(path)!r} could not be read back"
+        raise OSError(msg)
+    if path != tmp and folder is not None:
+        _prune(folder, path)
+    return got
