@@ -8,7 +8,9 @@ landing with 3 <= N <= 25 g, the landed side a data chart draws), and prints the
 distribution of the lookup error and the share of points solved directly:
 relative in N, absolute in sigma and T1; for the default lookup (which solves the
 points in cells whose checked error is above half the tolerance) and the table alone
-(``refine=False``).
+(``refine=False``), and for the table alone the guard the cell check gives it: the
+errors in the cells graded smooth and rough, and how many of the points beyond the
+tolerance lie in rough cells (which the default lookup solves).
 
 Run (from the repository root):
     python -m benchmarks.lookup_accuracy [--table PATH] [--points 2000] [--chart PNG]
@@ -70,6 +72,25 @@ def report(err: dict[str, np.ndarray], n: int, region: str) -> None:
             )
 
 
+def guard(err: dict[str, np.ndarray]) -> None:
+    """The cell check as the table alone's guard: its errors in the cells graded smooth
+    (which the default lookup serves from the table) and rough, and the share of the
+    points beyond the tolerance that lie in rough cells (which it solves)."""
+    rough = err["source"][err["valid"]] == Source.ROUGH
+    print(f"the cell check as the guard: {100 * rough.mean():.1f} % of the points in rough cells")
+    print(f"{'':8} {'smooth p99':>11} {'max':>9} {'rough p99':>10} {'max':>9}   "
+          "beyond the tolerance: in rough cells")  # fmt: skip
+    for name, key in (("N %", "N"), ("sigma", "sigma"), ("T1", "T1")):
+        e = err[key]
+        scale = 100 if key == "N" else 1
+        cols = []
+        for part in (~rough, rough):
+            cols += [np.percentile(e[part], 99), e[part].max()] if part.any() else [np.nan] * 2
+        miss = e > LOOKUP_TOLERANCE[key]
+        caught = f"{int((miss & rough).sum())} of {int(miss.sum())}"
+        print(f"{name:8} " + " ".join(f"{v * scale:10.4f}" for v in cols) + f"   {caught}")
+
+
 def chart(errors: dict[str, dict[str, np.ndarray]], path: str, region: str) -> None:
     """Exceedance curves of the three errors, one panel each, with the targets."""
     import matplotlib
@@ -116,6 +137,8 @@ def main() -> None:
         print(f"== {title}" + "".join(f", {a} = {v:g}" for a, v in fixed.items()))
         errors[title] = measure(tables, args.points, refine=refine, fixed=fixed, region=args.region)
         report(errors[title], args.points, args.region)
+        if not refine:
+            guard(errors[title])
         print()
     if args.chart:
         chart(errors, args.chart, args.region)

@@ -37,7 +37,7 @@ from .grid import AXES
 from .interpolation import Source, _stage_parallel, is_rechecked
 from .lookup import Tables
 from .schema import GRADE_FAILED, GRADE_MAX, GRADE_SCALE, GRADE_UNCHECKED, SURPLUS_DIMS
-from .stencil import _K_AXIS
+from .stencil import _ETA_AXIS, _K_AXIS
 from .surplus import surplus_array
 
 #: Cells are checked where a corner's N lies in the chart range widened by this [g] on
@@ -52,7 +52,7 @@ CHECK_MARGIN_N: float = 1.0
 #: its face's midpoint (and at its edge's, on both). Without it the k = 0 plane at
 #: S = 2.2 was graded by its cells' midpoints at k = 0.0625 alone: 7.5 % of a data
 #: chart's points solved, N p99 0.89 % (tests/test_chart_accuracy.py).
-FACE_AXES: tuple[int, ...] = (3, 4)
+FACE_AXES: tuple[int, ...] = (_K_AXIS, _ETA_AXIS)
 
 
 def cell_midpoints(tables: Tables) -> tuple[np.ndarray, dict[str, np.ndarray], np.ndarray]:

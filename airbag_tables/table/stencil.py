@@ -63,3 +63,5 @@ def _lagrange_k(u, nodes, start, m, w, c):
 
 #: The k axis of every stage (its S axis is the one before).
 _K_AXIS: int = 3
+#: The burst coordinate eta's axis of every stage (after k).
+_ETA_AXIS: int = 4

@@ -51,6 +51,7 @@ from numba import njit
 
 from .coords import LOOKUP_VARS, to_smooth
 from .schema import SURPLUS_QUANTITIES
+from .stencil import _ETA_AXIS, _K_AXIS
 
 assert len(SURPLUS_QUANTITIES) == len(LOOKUP_VARS)  # the file's labels, one a quantity
 
@@ -60,7 +61,7 @@ assert len(SURPLUS_QUANTITIES) == len(LOOKUP_VARS)  # the file's labels, one a q
 SURPLUS_BITS: int = 14
 #: Axes of the landed-side table that have a face check point at their first node (k
 #: and eta: :data:`.check.FACE_AXES`), in the order of ``lookup_surplus``'s check dims.
-_K, _ETA = 3, 4
+_K, _ETA = _K_AXIS, _ETA_AXIS
 
 
 def surplus_shape(cell_shape: tuple[int, ...]) -> tuple[int, ...]:
