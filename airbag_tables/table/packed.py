@@ -406,6 +406,12 @@ def _partial(folder: Path | None) -> tuple[int, Path] | None:
     return fd, Path(name)
 
 
+def _remove(path: Path) -> None:
+    """Remove ``path`` if it can be (a file still mapped cannot be on some systems)."""
+    with contextlib.suppress(OSError):
+        path.unlink(missing_ok=True)
+
+
 def _prune(folder: Path, keep: Path) -> None:
     """Remove partial files and cache files beyond the :data:`MAX_FILES` most recently
     used (``keep`` is one of them) that have not been used for :data:`GRACE_SECONDS`."""
@@ -476,22 +482,23 @@ def cached_pack(table: Path, read: Reader, folder: Path | None = None) -> Packed
                 if cache:
                     os.fsync(f.fileno())  # on the disk before the rename
         except OSError:  # a full disk: read again, packing in memory
-            tmp.unlink(missing_ok=True)
+            _remove(tmp)
             cache = None
         except BaseException:  # an interrupt too: no partial file is left
-            tmp.unlink(missing_ok=True)
+            _remove(tmp)
             raise
-    if cache is None:
+    got = None if cache is None else _place(tmp, cache, resolved, key, folder)
+    if got is None:  # not written, or (unexpected) not read back: packed in memory
         with read() as (items, attrs):
             return dict(items), attrs
-    return _place(tmp, cache, resolved, key, folder)
+    return got
 
 
 def _place(tmp: Path, cache: bool, table: Path, key: Mapping[str, Any] | None,
-           folder: Path | None) -> Packed:  # fmt: skip
+           folder: Path | None) -> Packed | None:  # fmt: skip
     """Map the packed file ``tmp`` just written, renamed into the cache when ``cache``
     and the table did not change while it was read and was not modified just now
-    (:data:`RACY_SECONDS`); else mapped and removed."""
+    (:data:`RACY_SECONDS`); else mapped and removed. None if it does not map back."""
     path = tmp
     if (
         cache
@@ -506,16 +513,13 @@ def _place(tmp: Path, cache: bool, table: Path, key: Mapping[str, Any] | None,
         except OSError:
             pass
         except BaseException:
-            tmp.unlink(missing_ok=True)
+            _remove(tmp)
             raise
     try:
         got = _map(path, key if path != tmp else None)
     finally:
         if path == tmp:
-            tmp.unlink(missing_ok=True)
-    if got is None:  # the file as written did not map back: unexpected
-        msg = f"the packed arrays written to {str(path)!r} could not be read back"
-        raise OSError(msg)
-    if path != tmp and folder is not None:
+            _remove(tmp)
+    if got is not None and path != tmp and folder is not None:
         _prune(folder, path)
     return got
