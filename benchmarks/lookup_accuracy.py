@@ -78,7 +78,7 @@ def guard(err: dict[str, np.ndarray]) -> None:
     points beyond the tolerance that lie in rough cells (which it solves)."""
     rough = err["source"][err["valid"]] == Source.ROUGH
     print(f"the cell check as the guard: {100 * rough.mean():.1f} % of the points in rough cells")
-    print(f"{'':8} {'smooth p99':>11} {'max':>9} {'rough p99':>10} {'max':>9}   "
+    print(f"{'':8} {'smooth p99':>10} {'max':>10} {'rough p99':>10} {'max':>10}   "
           "beyond the tolerance: in rough cells")  # fmt: skip
     for name, key in (("N %", "N"), ("sigma", "sigma"), ("T1", "T1")):
         e = err[key]

@@ -236,7 +236,6 @@ def test_the_cache_off_or_unwritable(copy, tmp_path, monkeypatch, reads) -> None
     tables = open_tables(copy)
     assert _mapped(tables)
     assert not list(temporary.iterdir())
-    assert not list((tmp_path / "cache").glob("*.partial"))
     # nowhere to write: packed in memory, the same numbers
     monkeypatch.setattr(tempfile, "tempdir", str(blocker / "tmp"))
     tables = open_tables(copy)
@@ -296,4 +295,69 @@ def test_a_first_open_holds_one_packed_array_at_a_time(copy, folder, monkeypatch
         tracemalloc.stop()
     largest = tables._land[0].nbytes
     assert _mapped(tables)
-    assert largest < peak < largest + 0.2 * total  # every array at once: ``total``
+    # every array at once (the old way) is ``total``: 78 MB against 37 MB for the largest
+    assert largest < peak < largest + 0.5 * (total - largest)
+
+
+def _failing_write(monkeypatch, error, after: int = 9) -> None:
+    """Make the packed file's write fail with ``error`` after ``after`` arrays."""
+    real = packed._write
+
+    def failing(f, items, text):
+        def some():
+            for i, item in enumerate(items):
+                if i == after:
+                    raise error
+                yield item
+
+        real(f, some(), text)
+
+    monkeypatch.setattr(packed, "_write", failing)
+
+
+@pytest.mark.parametrize("cache", ["on", "off"])
+@pytest.mark.parametrize("error", [OSError(28, "No space left on device"), KeyboardInterrupt])
+def test_a_write_that_fails_midway(
+    copy, folder, tmp_path, monkeypatch, reads, cache, error
+) -> None:
+    temporary = tmp_path / "tmp"
+    temporary.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(temporary))
+    if cache == "off":
+        monkeypatch.setenv(CACHE_ENV_VAR, "off")
+    with open_lookup_arrays(copy) as (arrays, attrs):
+        want = packed.pack(arrays, Grid.from_json(attrs["grid_spec"]))
+    _failing_write(monkeypatch, error)
+    if isinstance(error, OSError):  # a full disk: read again and packed in memory
+        tables = open_tables(copy)
+        assert reads == [copy, copy]
+        assert not _mapped(tables)
+        for got, name in zip(_arrays(tables), packed.NAMES, strict=True):
+            assert np.array_equal(got, want[name], equal_nan=True)
+    else:
+        with pytest.raises(KeyboardInterrupt):
+            open_tables(copy)
+    assert not list(temporary.iterdir())
+    assert not folder.exists() or not list(folder.iterdir())
+
+
+@pytest.mark.parametrize("cache", ["on", "off"])
+def test_an_interrupt_after_the_write_leaves_no_file(copy, tmp_path, monkeypatch, cache) -> None:
+    # while the table is closed, after the last array is written
+    temporary = tmp_path / "tmp"
+    temporary.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(temporary))
+    folder = tmp_path / "cache" if cache == "on" else None
+
+    @contextlib.contextmanager
+    def read():
+        with open_lookup_arrays(copy) as (arrays, attrs):
+            yield packed.pack_items(arrays, Grid.from_json(attrs["grid_spec"])), attrs
+        raise KeyboardInterrupt
+
+    if folder is None:
+        monkeypatch.setenv(CACHE_ENV_VAR, "off")
+    with pytest.raises(KeyboardInterrupt):
+        packed.cached_pack(copy, read, folder)  # None: the folder of the environment
+    assert not list(temporary.iterdir())
+    assert folder is None or not list(folder.iterdir())

@@ -13,7 +13,7 @@ cache (:func:`.location.pack_cache_dir`), and later opens map that file into mem
 milliseconds, and a process holds only the pages its lookups touch. The first open
 writes each array to the file as :func:`pack_items` packs it and then maps the file
 too, so it holds one packed array at a time (37 MB, not 78); with the cache off the
-file is a temporary one, removed as soon as it is mapped.
+file is an unnamed temporary one, gone when the arrays are freed.
 
 A cache file is named by a digest of its key (:func:`table_key`): the table's resolved
 path, size, modification and change times and inode, and a digest of this package's
@@ -33,7 +33,8 @@ rewritten in place with its size and modification time set back by hand
 Cache file layout (native byte order): the 8 bytes :data:`MAGIC`, the header's byte
 offset and length (little-endian uint64 each), zeros up to :data:`ALIGN`, where the
 data start; each array's bytes at its offset from there (a multiple of :data:`ALIGN`);
-then the header, up to the end of the file (UTF-8 JSON: the key, the table's
+then zeros up to the next multiple of :data:`ALIGN` and the header, up to the end of
+the file (UTF-8 JSON: the key, the table's
 attributes, per array its name, dtype, shape and offset, and the data's length). The
 header comes last because the arrays are written before all of them are known.
 """
@@ -134,8 +135,8 @@ def pack_items(arrays: Mapping[str, Any], grid: Grid) -> Iterator[tuple[str, np.
     """:func:`pack`'s arrays one at a time, in the order of :data:`NAMES`.
 
     The generator keeps no packed array once it has yielded it, so a caller that writes
-    each to a file (:func:`cached_pack`) holds at most one of them in memory: the landed
-    side's 37 MB of the default table, not all 78 MB.
+    each to a file (:func:`cached_pack`) holds at most one of the large ones in memory:
+    the landed side's 37 MB of the default table, not all 78 MB.
 
     Parameters
     ----------
@@ -332,15 +333,23 @@ def _header(f: BinaryIO) -> dict[str, Any] | None:
 def _map(path: Path, key: Mapping[str, Any] | None) -> Packed | None:
     """The arrays and attributes mapped from the packed file ``path`` (copy on write),
     or None when it is not a whole, consistent one (or, given ``key``, not that key's)."""
+    try:
+        with open(path, "rb") as f:  # the header and the data from one open file
+            return _map_open(f, key)
+    except OSError:
+        return None
+
+
+def _map_open(f: BinaryIO, key: Mapping[str, Any] | None) -> Packed | None:
+    """:func:`_map` of the open file ``f`` (read from its start; it may be closed after)."""
     from .grid import Grid
 
     try:
-        # the header and the data from one open file
-        with open(path, "rb") as f:
-            header = _header(f)
-            if header is None or (key is not None and header["key"] != dict(key)):
-                return None
-            mapped = np.memmap(f, dtype=np.uint8, mode="c")
+        f.seek(0)
+        header = _header(f)
+        if header is None or (key is not None and header["key"] != dict(key)):
+            return None
+        mapped = np.memmap(f, dtype=np.uint8, mode="c")
         arrays = {}
         for name, dtype, shape, offset in header["arrays"]:
             dt = np.dtype(dtype)
@@ -388,22 +397,32 @@ def _write(f: BinaryIO, items: Iterator[tuple[str, np.ndarray]], text: str) -> N
     f.flush()
 
 
-def _partial(folder: Path | None) -> tuple[int, Path] | None:
-    """A new temporary file for a packed file: in ``folder`` (the cache's), else (None,
-    or a folder that cannot be written) in the system's temporary folder; None when
-    neither can be made."""
+def _partial(folder: Path | None) -> tuple[BinaryIO, Path | None] | None:
+    """A new file to write a packed file to, open for reading and writing, with its
+    path: a temporary file in ``folder`` (the cache's), to be renamed into place; else
+    (None, or a folder that cannot be written) an unnamed temporary file in the
+    system's temporary folder, which no other process sees and which goes when it is
+    closed and unmapped (path None). None when neither can be made."""
     if folder is not None:
         try:
             folder.mkdir(parents=True, exist_ok=True)
             fd, name = tempfile.mkstemp(dir=folder, suffix=".partial")
-            return fd, Path(name)
+            return os.fdopen(fd, "w+b"), Path(name)
         except OSError:
             pass
     try:
-        fd, name = tempfile.mkstemp(prefix="airbag_tables-", suffix=".partial")
+        return tempfile.TemporaryFile(prefix="airbag_tables-", suffix=".partial"), None
     except OSError:
         return None
-    return fd, Path(name)
+
+
+def _discard(partial: tuple[BinaryIO, Path | None]) -> None:
+    """Close a :func:`_partial` file and remove its path, if it has one."""
+    f, path = partial
+    with contextlib.suppress(OSError):
+        f.close()
+    if path is not None:
+        _remove(path)
 
 
 def _remove(path: Path) -> None:
@@ -437,11 +456,14 @@ def cached_pack(table: Path, read: Reader, folder: Path | None = None) -> Packed
     """A table's packed arrays and attributes: mapped from the cache, or read and cached.
 
     On a miss the arrays are written to a new file as they are packed, one at a time,
-    and then mapped from it: the file becomes the cache's (renamed into place) when the
-    table did not change while it was read, else, as with the cache off, it is a
-    temporary file, removed at once (the mapping stays until the arrays are freed). So a
-    first open holds at most one packed array in memory, not all of them; where no
-    temporary file can be made, the arrays are packed in memory.
+    and then mapped from it, so a first open holds at most one packed array in memory,
+    not all of them. The file is a temporary one in the cache folder, renamed into
+    place when the table did not change while it was read and was last modified more
+    than :data:`RACY_SECONDS` before, else removed once mapped; with the cache off (or
+    a cache folder that cannot be written) it is an unnamed temporary file. Where no
+    file can be made, or the disk fills while it is written, the arrays are packed in
+    memory (the table read again). An interrupt or an error leaves no file behind but a
+    complete cache file.
 
     Parameters
     ----------
@@ -457,7 +479,8 @@ def cached_pack(table: Path, read: Reader, folder: Path | None = None) -> Packed
     Returns
     -------
     (dict of ndarray, dict)
-        :func:`pack`'s arrays and the table's global attributes.
+        :func:`pack`'s arrays and the table's global attributes, the same bit for bit
+        whichever way they came.
     """
     folder = pack_cache_dir() if folder is None else folder
     resolved = table.resolve()
@@ -466,60 +489,56 @@ def cached_pack(table: Path, read: Reader, folder: Path | None = None) -> Packed
         got = _load(key, folder)
         if got is not None:
             return got
-    with read() as (items, attrs):
-        try:
-            text = json.dumps({"key": dict(key or {}), "attrs": dict(attrs)})
-        except (TypeError, ValueError):  # attributes JSON cannot hold: nothing written
-            return dict(items), attrs
-        partial = _partial(folder if key is not None else None)
-        if partial is None:
-            return dict(items), attrs
-        fd, tmp = partial
-        try:
-            with os.fdopen(fd, "w+b") as f:
-                _write(f, items, text)
-                cache = key is not None and tmp.parent == folder
-                if cache:
-                    os.fsync(f.fileno())  # on the disk before the rename
-        except OSError:  # a full disk: read again, packing in memory
-            _remove(tmp)
-            cache = None
-        except BaseException:  # an interrupt too: no partial file is left
-            _remove(tmp)
-            raise
-    got = None if cache is None else _place(tmp, cache, resolved, key, folder)
-    if got is None:  # not written, or (unexpected) not read back: packed in memory
+    partial = None
+    try:
+        with read() as (items, attrs):
+            try:
+                text = json.dumps({"key": dict(key or {}), "attrs": dict(attrs)})
+            except (TypeError, ValueError):  # attributes JSON cannot hold: in memory
+                return dict(items), attrs
+            partial = _partial(folder if key is not None else None)
+            if partial is None:
+                return dict(items), attrs
+            try:
+                _write(partial[0], items, text)
+            except OSError:  # a full disk: read again below, packing in memory
+                _discard(partial)
+                partial = None
+        got = None if partial is None else _place(*partial, resolved, key, folder)
+    except BaseException:  # an interrupt too: no partial file is left
+        if partial is not None:
+            _discard(partial)
+        raise
+    if got is None:  # not written, or (unexpected) not mapped back: packed in memory
         with read() as (items, attrs):
             return dict(items), attrs
     return got
 
 
-def _place(tmp: Path, cache: bool, table: Path, key: Mapping[str, Any] | None,
+def _place(f: BinaryIO, tmp: Path | None, table: Path, key: Mapping[str, Any] | None,
            folder: Path | None) -> Packed | None:  # fmt: skip
-    """Map the packed file ``tmp`` just written, renamed into the cache when ``cache``
-    and the table did not change while it was read and was not modified just now
-    (:data:`RACY_SECONDS`); else mapped and removed. None if it does not map back."""
-    path = tmp
-    if (
-        cache
-        and key is not None
-        and folder is not None
-        and table_key(table) == key
-        and time.time() - key["mtime_ns"] * 1e-9 > RACY_SECONDS
-    ):
-        try:
-            os.replace(tmp, cache_file(key, folder))
-            path = cache_file(key, folder)
-        except OSError:
-            pass
-        except BaseException:
+    """Map the packed file just written to ``f``, then close ``f``: first, when it has
+    a path ``tmp`` in the cache folder, flushed to the disk and renamed into place if
+    the table did not change while it was read and was not modified just now
+    (:data:`RACY_SECONDS`), else its path removed. None if it does not map back."""
+    final = None
+    if tmp is not None:
+        if (
+            key is not None
+            and folder is not None
+            and table_key(table) == key
+            and time.time() - key["mtime_ns"] * 1e-9 > RACY_SECONDS
+        ):
+            try:
+                os.fsync(f.fileno())  # on the disk before the rename
+                os.replace(tmp, cache_file(key, folder))
+                final = cache_file(key, folder)
+            except OSError:
+                pass
+        if final is None:
             _remove(tmp)
-            raise
-    try:
-        got = _map(path, key if path != tmp else None)
-    finally:
-        if path == tmp:
-            _remove(tmp)
-    if got is not None and path != tmp and folder is not None:
-        _prune(folder, path)
+    got = _map_open(f, key if final is not None else None)
+    f.close()
+    if got is not None and final is not None and folder is not None:
+        _prune(folder, final)
     return got
