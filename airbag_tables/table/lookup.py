@@ -473,7 +473,18 @@ class Tables:
         ndarray
             Smallest Q that lands in one stroke (smaller orifices rebound first) [-];
             the table's smallest Q when all of its orifices land, NaN where none does
-            (e.g. a patch that never bursts).
+            (e.g. a patch that never bursts). Between lines on which every orifice
+            lands and lines with a bounce line it may fall below the table's smallest
+            Q: every orifice of the table lands there.
+
+        Notes
+        -----
+        Measured against the solver's own bisection on the lines of 2,976 random
+        useful bags: median 2.3e-4 in log Q, but more than 0.02 on 8.6 % of them and
+        0.18 at the 99th percentile; the 8 largest looked at all had S < 2, next to
+        lines with no bounce line inside the table (README, "Known limitations"). The
+        lookup reads the landed side through this same line, consistently with its
+        nodes.
         """
         q_max = self.range("Q")[1]
         arrays = broadcast_inputs(
