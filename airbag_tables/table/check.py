@@ -37,7 +37,7 @@ from .grid import AXES
 from .interpolation import Source, _stage_parallel, is_rechecked
 from .lookup import Tables
 from .schema import GRADE_FAILED, GRADE_MAX, GRADE_SCALE, GRADE_UNCHECKED, SURPLUS_DIMS
-from .stencil import _ETA_AXIS, _K_AXIS
+from .stencil import _ETA_AXIS, _K_AXIS, _ON_NODE
 from .surplus import surplus_array
 
 #: Cells are checked where a corner's N lies in the chart range widened by this [g] on
@@ -383,8 +383,9 @@ def regrade_cells(
     k = np.asarray(points["k"], dtype=np.float64)
     k = np.log(k) if served.stages.log_sk[1] else k
     j = cells[:, _K_AXIS]
+    near = _ON_NODE * (k_nodes[-1] - k_nodes[0])  # on the node, as a lookup reads it
     for step, node in ((-1, j), (1, np.minimum(j + 1, len(k_nodes) - 1))):
-        on = faces[:, 0] & inside & (np.abs(k - k_nodes[node]) <= 1e-12)
+        on = faces[:, 0] & inside & (np.abs(k - k_nodes[node]) <= near)
         other = cells[on].copy()
         other[:, _K_AXIS] += step
         ok = (other[:, _K_AXIS] >= 0) & (other[:, _K_AXIS] < grade.shape[_K_AXIS])

@@ -144,14 +144,10 @@ def _axis_from_spec(name: str, spec: Any) -> Axis:
             raise ValueError(msg)
         num = _count(spec["num"], where, 1)
         start, stop = float(spec["start"]), float(spec["stop"])
-        if scale == "log":
-            if not (start > 0 and stop > 0):
-                msg = f"{where}: a log axis needs start and stop > 0, got {start!r}, {stop!r}"
-                raise ValueError(msg)
-            values = np.geomspace(start, stop, num)
-        else:
-            values = np.linspace(start, stop, num)
-        values = np.round(values, 12)
+        if scale == "log" and not (start > 0 and stop > 0):
+            msg = f"{where}: a log axis needs start and stop > 0, got {start!r}, {stop!r}"
+            raise ValueError(msg)
+        values = _spaced(start, stop, num, scale)
     if values.size == 0:
         msg = f"{where}: the axis is empty"
         raise ValueError(msg)
@@ -173,6 +169,13 @@ def _axis_from_spec(name: str, spec: Any) -> Axis:
         msg = f"{where}: a log-scale axis needs values > 0, got {values[0]!r}"
         raise ValueError(msg)
     return Axis(name, tuple(float(v) for v in values), scale)
+
+
+def _spaced(start: float, stop: float, num: int, scale: str) -> np.ndarray:
+    """``num`` nodes from ``start`` to ``stop``, evenly spaced in the axis's ``scale``,
+    rounded to 12 decimals."""
+    values = np.geomspace(start, stop, num) if scale == "log" else np.linspace(start, stop, num)
+    return np.round(values, 12)
 
 
 def _count(num: Any, where: str, low: int) -> int:
@@ -272,10 +275,7 @@ def _line_k_from_spec(spec: Any, k_axis: Axis) -> tuple[float, ...] | None:
         num = _count(spec["num"], where, 1)
         if k.size < 2 or num <= k.size:  # no finer than the k axis: the k axis
             return None
-        if k_axis.scale == "log":
-            values = np.round(np.geomspace(k[0], k[-1], num), 12)
-        else:
-            values = np.round(np.linspace(k[0], k[-1], num), 12)
+        values = _spaced(k[0], k[-1], num, k_axis.scale)
         values[0], values[-1] = k[0], k[-1]
         if np.any(np.diff(values) <= 0):
             msg = f"{where}: {num} nodes over the k axis {k.tolist()} are not distinct"

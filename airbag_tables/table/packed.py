@@ -61,7 +61,7 @@ from ..solver.status import Status
 from .coords import LOOKUP_VARS, landed_values, lines_log_bounce, to_smooth
 from .location import pack_cache_dir
 from .per_line import mixed_blocks, xi_stencils
-from .schema import GRADE_UNCHECKED, LOOKUP_LAYOUT, dimension_sizes
+from .schema import GRADE_UNCHECKED, lookup_shapes
 from .surplus import surplus_shape
 
 if TYPE_CHECKING:
@@ -86,6 +86,8 @@ MAX_FILES: int = 4
 GRACE_SECONDS: float = 3600.0
 #: A table modified less than this long ago is not cached yet [s].
 RACY_SECONDS: float = 2.0
+#: Shape of the packed surplus of a table being built (none yet: a first axis of 0).
+_NO_SURPLUS: tuple[int, ...] = (0, 1, 1, 1, 1, len(LOOKUP_VARS))
 #: The packed arrays, by name, in the order a cache file holds them.
 NAMES: tuple[str, ...] = (
     "bt", "bt_ok", "qb", "qb_ok", "lines_lqb", "mixed", "xi_index", "xi_weights",
@@ -190,7 +192,7 @@ def pack_items(arrays: Mapping[str, Any], grid: Grid) -> Iterator[tuple[str, np.
     del land_ok
     # the checked error of every landed-side cell, and the interpolation's own (the
     # inversion's plane, read without the surplus)
-    cells = _shape(grid, "lookup_grade")
+    cells = lookup_shapes(grid)["lookup_grade"]
     for name, stored in (("grade", "lookup_grade"), ("plain_grade", "interpolation_grade")):
         grade = (
             np.ascontiguousarray(arrays[stored], dtype=np.uint8)
@@ -211,14 +213,8 @@ def pack_items(arrays: Mapping[str, Any], grid: Grid) -> Iterator[tuple[str, np.
         for key in _k_eta_chunks(3, *expected[3:5]):
             surplus[key] = np.asarray(stored[key], dtype=np.float32)
     else:
-        surplus = np.full((0, 1, 1, 1, 1, len(LOOKUP_VARS)), np.nan, dtype=np.float32)
+        surplus = np.full(_NO_SURPLUS, np.nan, dtype=np.float32)
     yield "surplus", surplus
-
-
-def _shape(grid: Grid, variable: str) -> tuple[int, ...]:
-    """Shape of a stored variable of :data:`.schema.LOOKUP_LAYOUT` on ``grid``."""
-    sizes = dimension_sizes(grid)
-    return tuple(sizes[d] for d in LOOKUP_LAYOUT[variable])
 
 
 def _consistent(arrays: Mapping[str, np.ndarray], grid: Grid) -> bool:
@@ -231,13 +227,14 @@ def _consistent(arrays: Mapping[str, np.ndarray], grid: Grid) -> bool:
             "plain_grade": u1, "surplus": f4}  # fmt: skip
     if any(arrays[name].dtype != dt for name, dt in want.items()):
         return False
-    cells = _shape(grid, "lookup_grade")
+    shapes = lookup_shapes(grid)
+    cells = shapes["lookup_grade"]
     return (
-        arrays["land_ok"].shape == _shape(grid, "status_landed")
+        arrays["land_ok"].shape == shapes["status_landed"]
         and arrays["land"].shape == (*arrays["land_ok"].shape, len(LOOKUP_VARS))
-        and arrays["lines_lqb"].shape == _shape(grid, "Q_bounce")
+        and arrays["lines_lqb"].shape == shapes["Q_bounce"]
         and arrays["grade"].shape == arrays["plain_grade"].shape == cells
-        and arrays["surplus"].shape in (surplus_shape(cells), (0, 1, 1, 1, 1, len(LOOKUP_VARS)))
+        and arrays["surplus"].shape in (surplus_shape(cells), _NO_SURPLUS)
     )
 
 

@@ -161,6 +161,22 @@ def dimension_sizes(grid: Any) -> dict[str, int]:
     return sizes
 
 
+def lookup_shapes(grid: Any) -> dict[str, tuple[int, ...]]:
+    """Shape of each variable of :data:`LOOKUP_LAYOUT` on ``grid``.
+
+    Parameters
+    ----------
+    grid : Grid
+        A table grid.
+
+    Returns
+    -------
+    dict of str to tuple of int
+    """
+    sizes = dimension_sizes(grid)
+    return {name: tuple(sizes[d] for d in dims) for name, dims in LOOKUP_LAYOUT.items()}
+
+
 def _plain(value: Any) -> Any:
     import numpy as np
 
@@ -275,10 +291,9 @@ def open_lookup_arrays(path: str | Path) -> Iterator[tuple[dict[str, Any], dict[
         except (ValueError, KeyError, TypeError) as exc:
             msg = f"{str(p)!r} has an unreadable grid or solver attribute ({exc}); {rebuild}"
             raise TableError(msg) from None
-        sizes = dimension_sizes(grid)
         problems = []
-        for name, dims in LOOKUP_LAYOUT.items():
-            shape = tuple(sizes[d] for d in dims)
+        for name, shape in lookup_shapes(grid).items():
+            dims = LOOKUP_LAYOUT[name]
             if name not in f:
                 problems.append(f"{name} is missing")
             elif f[name].shape != shape:
