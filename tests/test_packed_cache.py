@@ -42,6 +42,15 @@ def _age(path: Path, seconds: float = 60.0) -> None:
 
 
 @pytest.fixture
+def temporary(tmp_path, monkeypatch) -> Path:
+    """The system's temporary folder for the test: an empty folder of its own."""
+    path = tmp_path / "tmp"
+    path.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(path))
+    return path
+
+
+@pytest.fixture
 def copy(tmp_path) -> Path:
     return _aged_copy(tmp_path / "t.h5")
 
@@ -219,11 +228,8 @@ def test_another_version_of_the_code_packs_afresh(copy, folder, monkeypatch, rea
     assert _hit(copy, reads)
 
 
-def test_the_cache_off_or_unwritable(copy, tmp_path, monkeypatch, reads) -> None:
+def test_the_cache_off_or_unwritable(copy, tmp_path, monkeypatch, reads, temporary) -> None:
     # the arrays are packed into a temporary file, mapped and the file removed at once
-    temporary = tmp_path / "tmp"
-    temporary.mkdir()
-    monkeypatch.setattr(tempfile, "tempdir", str(temporary))
     want = open_tables(copy).lookup(*_points(open_tables(copy), 500, seed=7)).N
     monkeypatch.setenv(CACHE_ENV_VAR, "off")
     tables = open_tables(copy)
@@ -318,11 +324,8 @@ def _failing_write(monkeypatch, error, after: int = 9) -> None:
 @pytest.mark.parametrize("cache", ["on", "off"])
 @pytest.mark.parametrize("error", [OSError(28, "No space left on device"), KeyboardInterrupt])
 def test_a_write_that_fails_midway(
-    copy, folder, tmp_path, monkeypatch, reads, cache, error
+    copy, folder, monkeypatch, reads, temporary, cache, error
 ) -> None:
-    temporary = tmp_path / "tmp"
-    temporary.mkdir()
-    monkeypatch.setattr(tempfile, "tempdir", str(temporary))
     if cache == "off":
         monkeypatch.setenv(CACHE_ENV_VAR, "off")
     with open_lookup_arrays(copy) as (arrays, attrs):
@@ -342,11 +345,10 @@ def test_a_write_that_fails_midway(
 
 
 @pytest.mark.parametrize("cache", ["on", "off"])
-def test_an_interrupt_after_the_write_leaves_no_file(copy, tmp_path, monkeypatch, cache) -> None:
+def test_an_interrupt_after_the_write_leaves_no_file(
+    copy, tmp_path, monkeypatch, temporary, cache
+) -> None:
     # while the table is closed, after the last array is written
-    temporary = tmp_path / "tmp"
-    temporary.mkdir()
-    monkeypatch.setattr(tempfile, "tempdir", str(temporary))
     folder = tmp_path / "cache" if cache == "on" else None
 
     @contextlib.contextmanager
