@@ -99,15 +99,15 @@ def default_errors(tables):
 
 def test_lookup_accuracy_against_direct_solves(default_errors) -> None:
     # Off-grid points whose direct solve is a useful bag (5 <= N <= 14, sigma <= 0.5,
-    # T1 <= 3), over all S, k and burst: the 99th percentiles (README: measured
-    # on 2,000 points).
+    # T1 <= 3), over all S, k and burst: the 99th percentiles (docs/measurements.md:
+    # measured on 2,000 points).
     err = default_errors
     assert err["valid"].mean() > 0.97
     tol = LOOKUP_TOLERANCE
     for name in ("N", "sigma", "T1"):
         assert np.percentile(err[name], 99) <= tol[name], name
     solved = err["source"][err["valid"]] == Source.SOLVED
-    # README: 17 % of useful bags are solved (23 % before the smooth burst cap, 34 %
+    # docs/measurements.md: 17 % of useful bags are solved (23 % before the smooth burst cap, 34 %
     # when every cell the interpolation alone is rough in was solved, before the re-check)
     assert 0.1 < solved.mean() < 0.35
 
@@ -123,7 +123,8 @@ def test_interpolated_points_alone_meet_the_tolerance(default_errors) -> None:
 
 
 def test_table_only_lookup_accuracy(tables) -> None:
-    # The same measurement without the refinement. Measured (README, an early release):
+    # The same measurement without the refinement. Measured (docs/measurements.md, an
+    # early release):
     # medians 0.02 % in N, 0.0001 in sigma, 0.0005 in T1; p99 3.3 %, 0.053, 0.033 over
     # all S (this release: 0.78 %, 0.015, 0.018). These bounds are that early
     # measurement with a margin for the smaller sample, so a worse table or
@@ -377,7 +378,7 @@ def test_rechecked_cells_are_graded_by_the_served_table(tables) -> None:
     beside = ~rechecked & (above | below) & (first != GRADE_UNCHECKED)
     assert np.all(grade[beside] >= first[beside])
     assert np.any(grade[beside] > first[beside])
-    # the surplus mends a quarter of them (README: 26 %)
+    # the surplus mends a quarter of them (docs/measurements.md: 26 %)
     assert 0.15 < np.mean(grade[rechecked] <= ROUGH_GRADE) < 0.6
     cells = np.argwhere(rechecked & ~above)  # graded by their own points alone
     rng = np.random.default_rng(8)
@@ -533,7 +534,7 @@ def test_the_surplus_lowers_the_table_only_error(tables, plain, fixed, gain) -> 
     # 3 <= N <= 25 g, the table alone with the surplus against its interpolation alone,
     # both against direct solves, over the landed side and on the k = 0, no-patch plane
     # (where the midpoint's surplus spread evenly, without the face forms, made it
-    # worse). Measured: README, "Lookup accuracy and speed".
+    # worse). Measured: docs/measurements.md, "Lookup accuracy and speed".
     from .sampling import region_sample
 
     pts = region_sample(tables, 1500, seed=31, fixed=fixed, region="landed")

@@ -105,7 +105,7 @@ def cell_midpoints(tables: Tables) -> tuple[np.ndarray, dict[str, np.ndarray], n
 #: re-checked cell is sampled in two opposite quadrants. The surplus makes the table
 #: exact at the midpoints and the nodes: these points lie half-way between. Why two
 #: points (a throw-away measurement before the choice, on 2,000 random bags a region):
-#: README, "Lookup accuracy and speed".
+#: docs/measurements.md, "Lookup accuracy and speed".
 RECHECK_T: float = 0.25
 
 

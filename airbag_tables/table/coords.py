@@ -241,8 +241,8 @@ def burst_cap(threshold_psi, b_max):
     made ``burst = eta * cap`` at a fixed ``eta``, and with it T1 and N, kink across the
     (R, S, k) lines there; a cubic across the kink rang. Measured (3,000 random useful
     bags, table alone): where 8 <= b* < 12.5 psi, 9.1 % of them were off by more than
-    the tolerance (T1 p99 0.026), 0 % with the smooth cap (README, "Lookup accuracy and
-    speed").
+    the tolerance (T1 p99 0.026), 0 % with the smooth cap (docs/measurements.md,
+    "Lookup accuracy and speed").
 
     Parameters
     ----------

@@ -86,8 +86,8 @@ _SOLVED, _INVALID, _BOUNCES = int(Source.SOLVED), int(Source.INVALID), int(Sourc
 #: it is rough in, the corrected table's at its re-check points (:mod:`.check`).
 #: Measured over 2,000 random useful bags on the interpolation's grade alone, this kept
 #: the 99th percentile inside the tolerance with a margin of about a third; 0.7 of the
-#: tolerance solved fewer but let a larger largest error through (README, "Lookup
-#: accuracy and speed").
+#: tolerance solved fewer but let a larger largest error through (docs/measurements.md,
+#: "Lookup accuracy and speed").
 ROUGH_GRADE: int = GRADE_SCALE // 2
 
 

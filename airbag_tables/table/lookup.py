@@ -346,8 +346,8 @@ class Tables:
             Solve directly the points in cells whose checked error is above half the
             tolerance (the default). ``False`` keeps the lookup table-only: faster,
             but its 99th percentile error over useful bags is larger (measured on
-            2,000: 0.78 % against 0.25 % in N, 0.015 against 0.0016 in sigma; README,
-            "Lookup accuracy and speed").
+            2,000: 0.78 % against 0.25 % in N, 0.015 against 0.0016 in sigma;
+            docs/measurements.md, "Lookup accuracy and speed").
 
         Returns
         -------

@@ -168,7 +168,7 @@ def _per_line(values, nodes, lines, lq, log_q_span, V, scratch, k_map):
     ``2 u(0) - u(-xi)`` (``u(1)`` for xi < -1; held at the bounce line where the mirror
     touches an unusable cell). With the table's 33 S nodes, table only: sigma p99
     0.0091 -> 0.0058 on 4,000 random one-stroke landings with 3-25 g, 0.030 -> 0.016
-    on 4,000 random useful bags (README, "Lookup accuracy and speed").
+    on 4,000 random useful bags (docs/measurements.md, "Lookup accuracy and speed").
 
     Returns False (the caller interpolates in the common xi) where
     :func:`_mixed_stencil` says no (one kind of line, a line without a bounce line

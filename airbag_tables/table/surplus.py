@@ -35,7 +35,7 @@ point (a cell without a surplus counts as 0). So:
 * the correction is continuous: across a cell face the shares are continuous and the
   bubble of the axis crossed is 0. (Each cell's own shares applied in that cell
   alone stepped across the faces; what was measured, and the figures of the
-  correction: the README, "Lookup accuracy and speed".)
+  correction: docs/measurements.md, "Lookup accuracy and speed".)
 
 The stored array, ``lookup_surplus``, is over (xi_cell, R_cell, S_line_cell, k_check,
 eta_check, quantity): ``k_check`` 0 is the k = 0 face and ``1 + i`` the midpoint of k
@@ -217,7 +217,7 @@ def correction(sur, nodes, lo, V, work, corr):
     Each of the 32 cells around the point adds its weight times the sum of its shares
     times the point's bubbles (:func:`_add_cell`); the same sum as interpolating each
     share and then summing (measured over 2,000 useful bags: equal to 1.4e-17; the
-    correction's part of a lookup 2.4-2.6 -> 1.4-1.6 us, README).
+    correction's part of a lookup 2.4-2.6 -> 1.4-1.6 us, docs/measurements.md).
     """
     if sur.shape[0] == 0:
         return False
