@@ -25,7 +25,7 @@ _GLOSSARY: dict[str, tuple[str, str]] = {
     ),
     "xi": ("1", "landed-side orifice coordinate log(Q/Q_bounce) / log(Q_max/Q_bounce)"),
     "S_line": ("1", "bag-loading parameter S at the lookup side's nodes (the S axis, refined)"),
-    "k_line": ("1", "fabric coefficient k at the lookup side's nodes (the k axis, refined)"),
+    "k_line": ("1", "fabric coefficient k at the lookup side's nodes (over the k axis's range)"),
     "eta": (
         "1",
         "lookup burst coordinate burst_psi / cap: cap = burst_threshold_psi up to the "

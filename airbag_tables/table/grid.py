@@ -39,6 +39,7 @@ but not ``k_line`` the default number of nodes over its own k range).
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import math
@@ -403,8 +404,13 @@ class Grid:
 
     @classmethod
     def from_json(cls, text: str) -> Grid:
-        """Rebuild a grid from :meth:`to_json` (as stored in a table file)."""
-        return cls.from_spec(json.loads(text))
+        """Rebuild a grid from :meth:`to_json` (as stored in a table file).
+
+        A grid is immutable, so a text parsed before gives the same grid: opening a
+        table reads its grid in the file check, the packed cache's consistency check
+        and :class:`.lookup.Tables` (0.26 ms a parse of the default grid's JSON).
+        """
+        return _grid_from_json(text)
 
     def axis(self, name: str) -> Axis:
         """The axis called ``name``."""
@@ -503,6 +509,11 @@ class Grid:
         """
         idx = np.unravel_index(np.arange(start, stop), self.shape)
         return {a.name: a.array[i] for a, i in zip(self.axes, idx, strict=True)}
+
+
+@functools.lru_cache(maxsize=8)
+def _grid_from_json(text: str) -> Grid:
+    return Grid.from_spec(json.loads(text))
 
 
 #: The default grid of the shipped table.
