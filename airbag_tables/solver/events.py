@@ -68,7 +68,7 @@ EV_EQUALISED = 10
 #: [-]. A fixed constant of the model, whatever the tolerance asked for: ten times the
 #: default relative tolerance, which cannot resolve ``P`` closer to the end of a
 #: square-root flow law (over 6,000 random bags, 1e-5 saved no more steps, and 1e-7
-#: few: docs/measurements.md, "Build time and memory").
+#: few; the steps at 1e-6: docs/measurements.md, "Build time and memory").
 P_EQUALISED: float = 1e-6
 
 

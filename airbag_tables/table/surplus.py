@@ -216,8 +216,9 @@ def correction(sur, nodes, lo, V, work, corr):
 
     Each of the 32 cells around the point adds its weight times the sum of its shares
     times the point's bubbles (:func:`_add_cell`); the same sum as interpolating each
-    share and then summing (measured over 2,000 useful bags: equal to 1.4e-17; the
-    correction's part of a lookup 2.4-2.6 -> 1.4-1.6 us, docs/measurements.md).
+    share and then summing (measured over 6,000 bags: N, sigma, T1 equal to 2.3e-16
+    relative; the correction's part of a lookup 2.4-2.6 -> 1.4-1.6 us;
+    docs/measurements.md).
     """
     if sur.shape[0] == 0:
         return False
