@@ -7,11 +7,12 @@ in log coordinates); and ``Tables.invert`` including its polish by direct solves
 Lookups are timed as they come by default (points in rough cells solved directly) and
 table only (``refine=False``).
 
-Run:  python benchmarks/bench_lookup.py
+Run (from the repository root):  python -m benchmarks.bench_lookup
 """
 
 from __future__ import annotations
 
+import argparse
 import time
 
 import numpy as np
@@ -31,6 +32,7 @@ def best_of(fn, repeat: int) -> float:
 
 
 def main() -> None:
+    argparse.ArgumentParser(description=__doc__.splitlines()[0]).parse_args()
     t0 = time.perf_counter()
     tables = open_tables()
     mapped = isinstance(tables._land[0].base, np.memmap)

@@ -226,6 +226,9 @@ def test_existing_table_of_same_grid_is_up_to_date(small_table: Path) -> None:
     summary = build(Grid.from_spec(SMALL), small_table, progress=False, block_cells=37)
     assert summary.up_to_date
     assert _sha(small_table) == before
+    # the cells it reports are the table's, as a build reports them: grid and lookup cells
+    with xr.open_dataset(small_table, engine="h5netcdf") as ds:
+        assert summary.cells == ds.N.size + ds.N_landed.size
 
 
 def _cli(*args: str, cwd: Path) -> subprocess.Popen:

@@ -358,7 +358,7 @@ def _existing_table(
     if resume:
         return None
     if same:
-        return BuildSummary(out, grid.size, 0, 0.0, {}, out.stat().st_size, up_to_date=True)
+        return BuildSummary(out, grid.n_built, 0, 0.0, {}, out.stat().st_size, up_to_date=True)
     what = (
         "not a readable table"
         if attrs is None
@@ -456,7 +456,7 @@ def _solve_blocks(
             yield state["check"].task(ready.popleft())
 
     solved_now = 0
-    base_total = grid.size + grid.n_lines * len(grid.xi)
+    base_total = grid.n_built
     bar = tqdm(
         total=base_total,
         initial=sum(_cells_of(kind, a) for kind in done for a in done[kind].values()),
@@ -512,7 +512,7 @@ def _summary(
     grade, plain = ds["lookup_grade"].values, ds["interpolation_grade"].values
     return BuildSummary(
         out,
-        grid.size + grid.n_lines * len(grid.xi),
+        grid.n_built,
         solved_now,
         wall_time,
         {s.name: int(np.count_nonzero(status == s)) for s in Status},

@@ -486,6 +486,12 @@ class Grid:
         """Number of (R, S_line, k, eta) lines along Q."""
         return int(np.prod(self.line_shape))
 
+    @property
+    def n_built(self) -> int:
+        """Cells a build solves: the grid's cells and the lookup cells, one per line and
+        xi node."""
+        return self.size + self.n_lines * len(self.xi)
+
     def line_points(self, start: int, stop: int) -> dict[str, np.ndarray]:
         """R, S, k and ``eta * b_max`` (as burst_psi) of the lines ``start:stop``, C order."""
         idx = np.unravel_index(np.arange(start, stop), self.line_shape)
