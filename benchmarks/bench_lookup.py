@@ -20,6 +20,7 @@ import xarray as xr
 
 from airbag_tables import Source, open_tables
 from airbag_tables.table.grid import AXES
+from tests.sampling import random_points
 
 
 def best_of(fn, repeat: int) -> float:
@@ -40,14 +41,7 @@ def main() -> None:
     print(f"open_tables ({how}): {time.perf_counter() - t0:.3f} s")
     rng = np.random.default_rng(0)
     n = 100_000
-    pts = {}
-    for a in tables.grid.axes:
-        lo, hi = a.values[0], a.values[-1]
-        pts[a.name] = (
-            np.exp(rng.uniform(np.log(lo), np.log(hi), n))
-            if a.scale == "log"
-            else rng.uniform(lo, hi, n)
-        )
+    pts = random_points(tables, n, rng)
     tables.lookup(1.38, 0.179, 22.2)
     for bag in ((1.38, 0.179, 22.2, 0.1, 2.0), (1.38, 0.179, 22.2, 0.0, 0.0)):
         src = Source(int(tables.lookup(*bag, refine=False).source)).name

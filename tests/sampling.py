@@ -35,6 +35,20 @@ def in_region(sol, region: str) -> np.ndarray:
     raise ValueError(msg)
 
 
+def random_points(tables, n: int, rng: np.random.Generator) -> dict[str, np.ndarray]:
+    """``n`` random points over the whole table: log-uniform along the log-scaled axes
+    (Q, R, S), uniform along the others (k, burst)."""
+    pts = {}
+    for a in tables.grid.axes:
+        lo, hi = a.values[0], a.values[-1]
+        pts[a.name] = (
+            np.exp(rng.uniform(np.log(lo), np.log(hi), n))
+            if a.scale == "log"
+            else rng.uniform(lo, hi, n)
+        )
+    return pts
+
+
 def region_sample(
     tables, n: int, seed: int, fixed=None, region: str = "useful"
 ) -> dict[str, np.ndarray]:

@@ -53,7 +53,7 @@ def test_probe_covers_every_regime(probe) -> None:
     assert {0, 1, 5} <= set(np.unique(probe["interpolated_source"]).tolist())
     assert {2, 5} <= set(np.unique(probe["table_only_source"]).tolist())
     assert 3 in set(np.unique(probe["lookup_source"]).tolist())
-    # graded cells that are neither unchecked nor failed (44 of 144: every probe cell
+    # graded cells that are neither unchecked nor failed (159 of 288: every probe cell
     # lies on the k = 0 face and half on the no-patch face, each checked there too,
     # and the probe's coarse bounce line misplaces some of those points)
     g = probe["lookup_grade"]

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from airbag_tables import Source, Status, open_tables, solve, solve_many
-from airbag_tables.core.limits import LOOKUP_TOLERANCE
+from airbag_tables.core.limits import LOOKUP_TOLERANCE, N_ERROR_FLOOR_G
 from airbag_tables.table.check import cell_midpoints
 from airbag_tables.table.coords import CAP_BEND, burst_caps
 from airbag_tables.table.grid import AXES, DEFAULT_GRID
@@ -17,7 +17,13 @@ from airbag_tables.table.location import packaged_table
 from airbag_tables.table.schema import GRADE_SCALE, GRADE_UNCHECKED, SCHEMA_VERSION
 
 from .conftest import burst_cap_psi, check_rough_point_is_solved
-from .sampling import burst_thresholds, measure, region_sample
+from .sampling import (
+    burst_thresholds,
+    lookup_coordinates,
+    measure,
+    random_points,
+    region_sample,
+)
 
 
 @pytest.fixture(scope="module")
@@ -279,7 +285,7 @@ def test_cell_grades_are_the_midpoint_errors(tables, plain) -> None:
             )  # fmt: skip
             ratio.append(
                 max(
-                    abs(look.N[i] / sol.N - 1) / tol["N"],
+                    abs(look.N[i] - sol.N) / max(abs(sol.N), N_ERROR_FLOOR_G) / tol["N"],
                     abs(look.sigma[i] - sol.sigma) / tol["sigma"],
                     abs(look.T1[i] - sol.T1) / tol["T1"],
                 )
@@ -289,8 +295,12 @@ def test_cell_grades_are_the_midpoint_errors(tables, plain) -> None:
         faces += rows.size > 1
     assert checked > 150
     assert faces > 60
-    # cells far from the useful region are not checked, and none is beyond the codes
-    assert np.any(grade == GRADE_UNCHECKED)
+    # every cell with a one-stroke landing at a corner is checked, the others are not
+    # (in the default table every cell has one), and no grade is beyond the codes
+    lands = tables.dataset["status_landed"].values == Status.LANDED
+    for ax in range(lands.ndim):
+        lands = np.logical_or(np.delete(lands, -1, axis=ax), np.delete(lands, 0, axis=ax))
+    np.testing.assert_array_equal(grade == GRADE_UNCHECKED, ~lands)
     assert np.all((grade <= 250) | (grade >= GRADE_UNCHECKED))
 
 
@@ -411,7 +421,7 @@ def test_rechecked_cells_are_graded_by_the_served_table(tables) -> None:
             continue
         ratio = max(
             max(
-                abs(look.N[i] / s.N - 1) / tol["N"],
+                abs(look.N[i] - s.N) / max(abs(s.N), N_ERROR_FLOOR_G) / tol["N"],
                 abs(look.sigma[i] - s.sigma) / tol["sigma"],
                 abs(look.T1[i] - s.T1) / tol["T1"],
             )
@@ -465,8 +475,10 @@ def test_the_surplus_makes_the_check_points_exact(tables, plain) -> None:
     landed = (sol.status == 0) & look.valid
     assert landed.mean() > 0.95
     # the surplus is stored to 14 significant bits (6e-5 of itself): sigma, from sigma^2,
-    # is then off by up to about 1.4e-5 where it is small
-    assert np.abs(look.N / sol.N - 1)[landed].max() < 2e-5
+    # is then off by up to about 1.4e-5 where it is small, and N, from log(N + 1), by
+    # more than 2e-5 of itself below 1 g (N's error as the check grades it)
+    N_scale = np.maximum(np.abs(sol.N), N_ERROR_FLOOR_G)
+    assert (np.abs(look.N - sol.N) / N_scale)[landed].max() < 2e-5
     assert np.abs(look.sigma - sol.sigma)[landed].max() < 1e-4
     assert np.abs(look.T1 - sol.T1)[landed].max() < 2e-5
     assert np.abs(look.residual_energy - sol.residual_energy)[landed].max() < 1e-5
@@ -570,6 +582,25 @@ def test_bounce_region_is_flagged_not_smeared(tables) -> None:
     sol = solve(0.2, 0.3, 20.0)
     assert direct.source == Source.SOLVED
     assert float(direct.sigma) == pytest.approx(sol.sigma, rel=1e-12)
+
+
+def test_no_value_is_served_for_a_bag_that_rebounds(tables) -> None:
+    # 40,000 random bags over the whole table, solved directly: the default lookup
+    # gives a value only where the load lands in one stroke, but for bags on the table's
+    # bounce line (within 1e-3 in xi), where the table's line and the solver's differ
+    # by a hair (both measured: one rebound, the same sigma as the served value). Before
+    # the cell check covered every cell a lookup reads, 13 of these were served values
+    # (N 9-84 g), 11 of them away from the line (xi 0.006-0.035, N 37-84 g, in cells
+    # outside the chart range); with the whole check, the other 2 (xi 3e-5 and 1.2e-4).
+    pts = random_points(tables, 40_000, np.random.default_rng(41))
+    sol = solve_many(*(pts[a] for a in AXES))
+    look = tables.lookup(*(pts[a] for a in AXES))
+    one_stroke = (sol.status == Status.LANDED) & (sol.bounces == 0)
+    assert look.valid.sum() > 15_000
+    wrong = np.flatnonzero(look.valid & ~one_stroke)
+    xi = lookup_coordinates(tables, {a: pts[a][wrong] for a in AXES})[:, 0]
+    assert wrong.size <= 3, wrong.size
+    assert np.all(xi < 1e-3), xi
 
 
 def test_out_of_range_names_axis_value_and_range(tables) -> None:

@@ -79,6 +79,11 @@ DEFAULT_LOADINGS: tuple[float, ...] = (3.0, 6.0, 10.0, 15.0, 20.0, 30.0)
 #: relative error in N and the absolute errors in sigma and T1 [-].
 LOOKUP_TOLERANCE: dict[str, float] = {"N": 0.005, "sigma": 0.005, "T1": 0.01}
 
+#: Below this peak retardation [g] the error in N is taken relative to it instead of to
+#: N: a retardation under 1 g has no meaningful relative error (a load that barely slows
+#: down), as the solver's accuracy against its reference is measured too.
+N_ERROR_FLOOR_G: float = 1.0
+
 #: Peak retardations [g] of the landed side that a data chart draws: the domain of the
 #: table-alone accuracy target (one-stroke landings with N in this range, at any S, k
 #: and burst in the table; ``python -m benchmarks.lookup_accuracy --region landed``).

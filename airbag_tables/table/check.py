@@ -1,12 +1,18 @@
 """The build's check of the lookup, cell by cell.
 
-Every landed-side cell that a data chart draws (a corner with N in
-:data:`airbag_tables.core.limits.CHART_N_RANGE` widened by :data:`CHECK_MARGIN_N`; the
-study's useful region lies inside) is solved directly at its midpoint, in the lookup's
-own coordinates, where interpolation error peaks (a cell on the k = 0 or no-patch face
-also at that face's midpoint). Its ``interpolation_grade`` is the interpolation's
-largest error there over the tolerance
-(:data:`airbag_tables.core.limits.LOOKUP_TOLERANCE`), times ``GRADE_SCALE``. The same
+Every landed-side cell a lookup can read (a corner where the load lands in one stroke)
+is solved directly at its midpoint, in the lookup's own coordinates, where
+interpolation error peaks (a cell on the k = 0 or no-patch face also at that face's
+midpoint). Its ``interpolation_grade`` is the interpolation's largest error there over
+the tolerance (:data:`airbag_tables.core.limits.LOOKUP_TOLERANCE`; N's error relative
+to N, or to :data:`~airbag_tables.core.limits.N_ERROR_FLOOR_G` below it), times
+``GRADE_SCALE``, and ``GRADE_FAILED`` where the load does not land in one stroke there
+or the lookup gives no value. So no cell a lookup reads is unchecked: before, only the
+cells with a corner's N in 2-26 g were (the chart range widened by 1 g), and in the
+others the lookup served values for bags that rebound (49 of 200,000 random bags, N
+29-96 g, 8 of them still bouncing at T = 150; none with the whole check, which leaves
+the 2 it had in checked cells, both on the table's bounce line; docs/measurements.md,
+"Lookup accuracy and speed"). The same
 solves give ``lookup_surplus``, the interpolation's error at each of those points,
 which the lookup adds back inside the cell (:mod:`.surplus`), so that the table is
 exact there and they cannot grade it any more.
@@ -30,7 +36,7 @@ from typing import Any
 
 import numpy as np
 
-from ..core.limits import CHART_N_RANGE, LOOKUP_TOLERANCE
+from ..core.limits import LOOKUP_TOLERANCE, N_ERROR_FLOOR_G
 from ..solver import Status, solve_many
 from .coords import LOOKUP_VARS, burst_caps, burst_of, from_smooth, log_q_of
 from .grid import AXES
@@ -39,12 +45,6 @@ from .lookup import Tables
 from .schema import GRADE_FAILED, GRADE_MAX, GRADE_SCALE, GRADE_UNCHECKED, SURPLUS_DIMS
 from .stencil import _ETA_AXIS, _K_AXIS, _ON_NODE
 from .surplus import surplus_array
-
-#: Cells are checked where a corner's N lies in the chart range widened by this [g] on
-#: both sides: 2-26 g. Measured (``tests/test_tables.py``): no random one-stroke landing
-#: with 3 <= N <= 25 g, and no useful bag, lies in an unchecked cell.
-CHECK_MARGIN_N: float = 1.0
-
 
 #: Axes of the landed-side table (k, eta) whose first node, 0, is a plane lookups sit
 #: on exactly: inextensible fabric (the basic theory) and no patch. A lookup there
@@ -56,10 +56,10 @@ FACE_AXES: tuple[int, ...] = (_K_AXIS, _ETA_AXIS)
 
 
 def cell_midpoints(tables: Tables) -> tuple[np.ndarray, dict[str, np.ndarray], np.ndarray]:
-    """The landed-side cells a data chart draws, and the bags at which they are checked.
+    """The landed-side cells a lookup reads, and the bags at which they are checked.
 
-    A cell is checked when one of its corners has N in the chart range widened by
-    :data:`CHECK_MARGIN_N`. It is checked at its midpoint, the middle of the cell
+    A cell is checked when the load lands in one stroke at one of its corners. It is
+    checked at its midpoint, the middle of the cell
     in the lookup's coordinates (xi, log R, log S, k, eta), where the error of
     interpolation is largest, and, for a cell on the k = 0 or no-patch face
     (:data:`FACE_AXES`), at the middle of that face (and of their common edge) too.
@@ -86,8 +86,7 @@ def cell_midpoints(tables: Tables) -> tuple[np.ndarray, dict[str, np.ndarray], n
         (both: their edge; neither: the cell's midpoint).
     """
     values, _, nodes = tables.stages.landed
-    N = from_smooth(values)[..., 0]
-    near = (N >= CHART_N_RANGE[0] - CHECK_MARGIN_N) & (N <= CHART_N_RANGE[1] + CHECK_MARGIN_N)
+    near = np.isfinite(from_smooth(values)[..., 0])  # a one-stroke landing at the node
     for ax in range(5):  # a cell is near when one of its corners is
         if near.shape[ax] > 1:
             near = np.logical_or(
@@ -323,7 +322,7 @@ def grade_cells(
     dict of str to ndarray
         ``interpolation_grade``, uint8 of shape ``tables.cell_shape``: ``ceil(GRADE_SCALE
         * max(err_N / tol_N, err_sigma / tol_sigma, err_T1 / tol_T1))`` (at most
-        ``GRADE_MAX``), ``GRADE_UNCHECKED`` away from the chart's range, ``GRADE_FAILED``
+        ``GRADE_MAX``), ``GRADE_UNCHECKED`` where no corner lands, ``GRADE_FAILED``
         where the lookup fails at the midpoint; ``lookup_surplus``, as
         :func:`.surplus.surplus_array` returns it.
     """
@@ -378,7 +377,7 @@ def regrade_cells(
     inside = np.zeros(len(g), dtype=bool)
     inside[idx] = True
     # a point on a k face grades the other cell of that face too (:func:`_k_face_points`);
-    # an unchecked cell (away from the chart's range) is graded by its faces alone
+    # an unchecked cell (no corner lands) is graded by its faces alone
     k_nodes = served.stages.landed[2][_K_AXIS]
     k = np.asarray(points["k"], dtype=np.float64)
     k = np.log(k) if served.stages.log_sk[1] else k
@@ -410,7 +409,9 @@ def _point_grades(
     with np.errstate(invalid="ignore", divide="ignore"):
         ratio = np.maximum.reduce(
             [
-                np.abs(look.N / solved["N"][idx] - 1.0) / tol["N"],
+                np.abs(look.N - solved["N"][idx])
+                / np.maximum(np.abs(solved["N"][idx]), N_ERROR_FLOOR_G)
+                / tol["N"],
                 np.abs(look.sigma - solved["sigma"][idx]) / tol["sigma"],
                 np.abs(look.T1 - solved["T1"][idx]) / tol["T1"],
             ]

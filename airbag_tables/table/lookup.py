@@ -322,13 +322,14 @@ class Tables:
     ) -> Lookup:
         """Interpolate N, sigma, T1 and residual energy at the given bags.
 
-        Every landed-side cell of the chart range (a corner with N in 2-26 g, the
-        useful region inside) was checked at build time against a direct solve at its
-        midpoint, and where the interpolation alone errs there by more than half the
-        lookup tolerance (:data:`.limits.LOOKUP_TOLERANCE`), at two more points and its
-        k faces, with the check's correction added (:mod:`.check`). Points in the cells still above
-        half the tolerance are solved directly (``Source.SOLVED``); ``refine=False``
-        returns their interpolated values as ``Source.ROUGH`` instead.
+        Every landed-side cell a lookup reads (a corner where the load lands in one
+        stroke) was checked at build time against a direct solve at its midpoint, and
+        where the interpolation alone errs there by more than half the lookup tolerance
+        (:data:`.limits.LOOKUP_TOLERANCE`), at two more points and its k faces, with the
+        check's correction added (:mod:`.check`). Points in the cells still above half
+        the tolerance, or where a check point does not land in one stroke, are solved
+        directly (``Source.SOLVED``); ``refine=False`` returns their interpolated values
+        as ``Source.ROUGH`` instead.
 
         Parameters
         ----------
