@@ -57,7 +57,7 @@ def test_probe_covers_every_regime(probe) -> None:
     # lies on the k = 0 face and half on the no-patch face, each checked there too,
     # and the probe's coarse bounce line misplaces some of those points)
     g = probe["lookup_grade"]
-    assert np.count_nonzero(g < 250) >= 40
+    assert np.count_nonzero(g < 250) >= 150
 
 
 def test_digest_follows_numbers_not_noise() -> None:

@@ -482,7 +482,7 @@ def test_the_surplus_makes_the_check_points_exact(tables, plain) -> None:
     assert np.abs(look.sigma - sol.sigma)[landed].max() < 1e-4
     assert np.abs(look.T1 - sol.T1)[landed].max() < 2e-5
     assert np.abs(look.residual_energy - sol.residual_energy)[landed].max() < 1e-5
-    assert np.percentile(np.abs(before.N / sol.N - 1)[landed], 90) > 1e-3
+    assert np.percentile((np.abs(before.N - sol.N) / N_scale)[landed], 90) > 1e-3
 
 
 def test_the_surplus_is_continuous_across_cell_faces(tables, plain) -> None:
@@ -600,7 +600,9 @@ def test_no_value_is_served_for_a_bag_that_rebounds(tables) -> None:
     wrong = np.flatnonzero(look.valid & ~one_stroke)
     xi = lookup_coordinates(tables, {a: pts[a][wrong] for a in AXES})[:, 0]
     assert wrong.size <= 3, wrong.size
-    assert np.all(xi < 1e-3), xi
+    assert np.all((xi >= 0.0) & (xi < 1e-3)), xi
+    assert np.all(sol.bounces[wrong] == 1)
+    assert np.all(np.abs(look.sigma[wrong] - sol.sigma[wrong]) < LOOKUP_TOLERANCE["sigma"])
 
 
 def test_out_of_range_names_axis_value_and_range(tables) -> None:
@@ -680,32 +682,6 @@ def test_default_table_is_opened_once_per_file_version(tmp_path, monkeypatch) ->
 
     os.utime(copy, ns=(0, 10**9))  # "rebuilt": another modification time
     assert tm.default_tables() is not first
-
-
-def _landed_cells(tables, pts: dict[str, np.ndarray]) -> np.ndarray:
-    """Index of the landed-side cell of each point (as the lookup maps it); -1 rows where
-    it has none."""
-    from .sampling import lookup_coordinates
-
-    V = lookup_coordinates(tables, pts)
-    cells = np.full((len(V), 5), -1)
-    ok = (V[:, 0] >= 0) & (V[:, 0] <= 1) & (V[:, 4] <= 1)
-    for ax, nd in enumerate(tables.stages.landed[2]):
-        cells[ok, ax] = np.clip(np.searchsorted(nd, V[ok, ax], side="right") - 1, 0, len(nd) - 2)
-    return cells
-
-
-def test_chart_range_lies_in_checked_cells(tables) -> None:
-    # 2,000 random one-stroke landings with 3 <= N <= 25 g (CHART_N_RANGE; about 260 of
-    # them useful bags): every one whose cell the table has lies in a checked cell.
-    from .sampling import region_sample
-
-    grade = tables.dataset["lookup_grade"].values
-    pts = region_sample(tables, 2000, seed=17, region="landed")
-    cells = _landed_cells(tables, pts)
-    has = cells[:, 0] >= 0
-    assert has.mean() > 0.98
-    assert np.count_nonzero(grade[tuple(cells[has].T)] == GRADE_UNCHECKED) == 0
 
 
 def _mixed_stencils(tables, pts) -> np.ndarray:

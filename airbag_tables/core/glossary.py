@@ -41,7 +41,7 @@ _GLOSSARY: dict[str, tuple[str, str]] = {
         "1",
         "lookup error in the landed-side cell over the tolerance, times 10: at its "
         "re-check points, the surplus added, where interpolation_grade is 6-250, and "
-        "interpolation_grade elsewhere (254: not checked, outside the chart range; "
+        "interpolation_grade elsewhere (254: not checked, no corner lands in one stroke; "
         "255: the lookup fails there)",
     ),
     "interpolation_grade": (

@@ -76,7 +76,8 @@ PARACHUTE_FAILURE_SPEED_FACTOR: float = 1.2
 DEFAULT_LOADINGS: tuple[float, ...] = (3.0, 6.0, 10.0, 15.0, 20.0, 30.0)
 
 #: Accuracy the table lookup keeps inside the useful region (99th percentile): the
-#: relative error in N and the absolute errors in sigma and T1 [-].
+#: relative error in N (as the build's cell check grades it, relative to
+#: :data:`N_ERROR_FLOOR_G` below it) and the absolute errors in sigma and T1 [-].
 LOOKUP_TOLERANCE: dict[str, float] = {"N": 0.005, "sigma": 0.005, "T1": 0.01}
 
 #: Below this peak retardation [g] the error in N is taken relative to it instead of to

@@ -573,7 +573,7 @@ class CellCheck:
 
 
 def check_cells(ds: Any, *, progress: bool = True) -> dict[str, np.ndarray]:
-    """Check the lookup in every landed-side cell a data chart draws.
+    """Check the lookup in every landed-side cell a lookup reads.
 
     Solves each cell's check points (:func:`cell_midpoints`), and the re-check points
     of the cells they grade rough (:func:`recheck_points`), directly, in parallel under

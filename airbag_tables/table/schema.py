@@ -129,7 +129,8 @@ class TableError(Exception):
 GRADE_SCALE: int = 10
 #: The largest grade of a measured error (``GRADE_MAX / GRADE_SCALE`` tolerances).
 GRADE_MAX: int = 250
-#: Grade of a cell outside the chart range (:mod:`.check`), not checked.
+#: Grade of a cell with no corner where the load lands in one stroke (:mod:`.check`):
+#: not checked (a lookup reads no value there).
 GRADE_UNCHECKED: int = 254
 #: Grade of a cell where the lookup fails at a check point (no value, or a value where
 #: the load does not land in one stroke).

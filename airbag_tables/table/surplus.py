@@ -1,7 +1,7 @@
 """The check points' correction of the landed-side table (a hierarchical surplus).
 
-The build's cell check (:mod:`.check`) solves every landed-side cell a data chart draws
-at its midpoint, in the lookup's own coordinates (xi, log R, log S, k, eta), and a cell
+The build's cell check (:mod:`.check`) solves every landed-side cell a lookup reads at
+its midpoint, in the lookup's own coordinates (xi, log R, log S, k, eta), and a cell
 on the k = 0 or no-patch face also at that face's midpoint (and at their common edge's).
 Besides grading the cell, each of those solves gives the interpolation's error there,
 its *surplus* ``s = u(solve) - u(table)`` in the interpolation coordinates
