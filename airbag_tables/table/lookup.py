@@ -390,14 +390,20 @@ class Tables:
         for j, name in enumerate(AXES):
             lo, hi = self.range(name)
             U[:, j] = axis_coordinate(self.grid, name, np.clip(flat[name][idx], lo, hi))
+        lqb = np.empty(U.shape[0])
         if every:  # the usual case: no copies
-            out, source = self._interpolate(U, parallel=True, skip_rough=refine)
+            out, source = self._interpolate(U, parallel=True, log_qb=lqb, skip_rough=refine)
+            near = _near_beyond(source, lqb, U[:, 0], self._log_q_max)
         else:
             out = np.full((n, len(LOOKUP_VARS)), np.nan)
             source = np.full(n, Source.INVALID, dtype=np.int8)
+            near = np.zeros(n, dtype=bool)
             if U.shape[0]:
-                out[idx], source[idx] = self._interpolate(U, parallel=True, skip_rough=refine)
-        _solve_flagged(flat, out, source, refine=refine, direct=direct)
+                out[idx], source[idx] = self._interpolate(
+                    U, parallel=True, log_qb=lqb, skip_rough=refine
+                )
+                near[idx] = _near_beyond(source[idx], lqb, U[:, 0], self._log_q_max)
+        _solve_flagged(flat, out, source, refine=refine, direct=direct, near=near)
         return Lookup(
             *(out[:, j].reshape(shape) for j in range(len(LOOKUP_VARS))),
             source=source.reshape(shape),
@@ -451,9 +457,17 @@ class Tables:
             if not (lo <= x <= hi):
                 return None
             U[0, j] = math.log(x) if log else x
-        o, src = self._interpolate(U, parallel=False, skip_rough=refine)
-        if refine and int(src[0]) == _ROUGH:
-            return None  # solved by the array path
+        lqb = np.empty(1)
+        o, src = self._interpolate(U, parallel=False, log_qb=lqb, skip_rough=refine)
+        if refine:
+            code = int(src[0])
+            if code == _ROUGH:
+                return None  # solved by the array path
+            if code == _BOUNCES:  # just beyond the table's bounce line: the array path
+                lq = float(lqb[0])  # solves it (plain floats: no array overhead here)
+                xi = (U[0, 0] - lq) / (self._log_q_max - lq) if math.isfinite(lq) else 1.0
+                if -BEYOND_LINE_SOLVED <= xi < 0.0:
+                    return None
         # 0-d views of the fresh result (np.asarray of each scalar took twice as long)
         return Lookup(*map(o[0].__getitem__, _ZERO_D), source=src[0, ...])
 
@@ -541,6 +555,26 @@ class Tables:
 _ZERO_D: tuple[tuple[int, Any], ...] = tuple((j, Ellipsis) for j in range(len(LOOKUP_VARS)))
 
 
+#: How far beyond the table's interpolated bounce line, in the landed-side coordinate xi
+#: (the line at 0, the table's largest orifice at 1), the default lookup solves a bag
+#: directly instead of flagging it ``Source.BOUNCES``: the table's line is an
+#: interpolation, and bags just past it may land. Measured on 4,000 random useful bags:
+#: 27 that land in one stroke were flagged, 18 of them at xi -0.064 to 0 (9 on lines
+#: without a bounce line in the table); within 0.05, 16 of the 27 are answered for 0.4 %
+#: more solves (1.4 % of random points over the whole table; docs/measurements.md).
+BEYOND_LINE_SOLVED: float = 0.05
+
+
+def _near_beyond(
+    source: np.ndarray, log_qb: np.ndarray, log_q: np.ndarray, log_q_max: float
+) -> np.ndarray:
+    """Points flagged ``Source.BOUNCES`` within :data:`BEYOND_LINE_SOLVED` in xi of the
+    table's bounce line (``log_qb``, its log Q at each point; ``log_q``, the points')."""
+    with np.errstate(invalid="ignore", divide="ignore"):
+        xi = (log_q - log_qb) / (log_q_max - log_qb)
+        return (source == _BOUNCES) & (xi < 0.0) & (xi >= -BEYOND_LINE_SOLVED)
+
+
 def _solve_flagged(
     flat: Mapping[str, np.ndarray],
     out: np.ndarray,
@@ -548,12 +582,16 @@ def _solve_flagged(
     *,
     refine: bool,
     direct: bool,
+    near: np.ndarray | None = None,
 ) -> None:
-    """Solve, in place, the points in rough cells (``refine``) and, with ``direct``, the
-    flagged or outside ones."""
+    """Solve, in place, the points in rough cells and those just beyond the table's
+    bounce line (``near``, :data:`BEYOND_LINE_SOLVED`) with ``refine``, and, with
+    ``direct``, the flagged or outside ones. A point beyond the line that does not land
+    in one stroke stays ``Source.BOUNCES``."""
     n = source.size
     rough = (source == _ROUGH) if refine else np.zeros(n, dtype=bool)
-    need = np.flatnonzero(rough | (source >= _INVALID) if direct else rough)
+    rough_or_near = (rough | near) if refine and near is not None else rough
+    need = np.flatnonzero(rough_or_near | (source >= _INVALID) if direct else rough_or_near)
     if not need.size:
         return
     sol = solve_many(*(flat[name][need] for name in AXES), parallel=need.size >= 256)
