@@ -605,6 +605,44 @@ def test_no_value_is_served_for_a_bag_that_rebounds(tables) -> None:
     assert np.all(np.abs(look.sigma[wrong] - sol.sigma[wrong]) < LOOKUP_TOLERANCE["sigma"])
 
 
+def test_bags_just_beyond_the_tables_bounce_line_are_solved(tables) -> None:
+    # 2,000 random useful bags (each lands in one stroke, by a direct solve): those the
+    # table alone places beyond its interpolated bounce line by at most
+    # BEYOND_LINE_SOLVED in xi are solved by the default lookup and get the direct
+    # solve's values (4 of them here, at xi -0.050 to -0.010); refine=False flags them.
+    from airbag_tables.table.lookup import BEYOND_LINE_SOLVED
+
+    pts = region_sample(tables, 2000, seed=11, region="useful")
+    bags = [pts[a] for a in AXES]
+    plain = tables.lookup(*bags, refine=False)
+    xi = lookup_coordinates(tables, pts)[:, 0]
+    band = (plain.source == Source.BOUNCES) & (xi < 0) & (xi >= -BEYOND_LINE_SOLVED)
+    assert band.sum() >= 3
+    look = tables.lookup(*(b[band] for b in bags))
+    sol = solve_many(*(b[band] for b in bags))
+    assert np.all(sol.status == Status.LANDED)
+    assert np.all(look.source == Source.SOLVED)
+    np.testing.assert_allclose(look.N, sol.N, rtol=1e-12)
+    np.testing.assert_allclose(look.sigma, sol.sigma, rtol=1e-12)
+    one = tables.lookup(*(float(b[band][0]) for b in bags))  # the one-point path too
+    assert int(one.source) == Source.SOLVED
+    assert float(one.N) == pytest.approx(sol.N[0], rel=1e-12)
+    # random bags in the same band: those that do not land in one stroke stay flagged
+    pts = random_points(tables, 20_000, np.random.default_rng(3))
+    bags = [pts[a] for a in AXES]
+    xi = lookup_coordinates(tables, pts)[:, 0]
+    plain = tables.lookup(*bags, refine=False)
+    band = (plain.source == Source.BOUNCES) & (xi < 0) & (xi >= -BEYOND_LINE_SOLVED)
+    look = tables.lookup(*(b[band] for b in bags))
+    sol = solve_many(*(b[band] for b in bags))
+    lands = (sol.status == Status.LANDED) & (sol.bounces == 0)
+    assert lands.sum() >= 3
+    assert (~lands).sum() >= 50
+    assert np.all(look.source[lands] == Source.SOLVED)
+    assert np.all(look.source[~lands] == Source.BOUNCES)
+    assert np.all(np.isnan(look.N[~lands]))
+
+
 def test_out_of_range_names_axis_value_and_range(tables) -> None:
     with pytest.raises(ValueError, match=r"`S` = 80 is outside the table's range 1.5 to 40"):
         tables.lookup(1.0, 0.2, 80.0)
