@@ -329,7 +329,9 @@ class Tables:
         check's correction added (:mod:`.check`). Points in the cells still above half
         the tolerance, or where a check point does not land in one stroke, are solved
         directly (``Source.SOLVED``); ``refine=False`` returns their interpolated values
-        as ``Source.ROUGH`` instead.
+        as ``Source.ROUGH`` instead. Points just beyond the table's bounce line
+        (:data:`BEYOND_LINE_SOLVED`) are solved too, and keep ``Source.BOUNCES`` where
+        the load does not land in one stroke (``refine=False`` flags them unsolved).
 
         Parameters
         ----------
