@@ -50,6 +50,7 @@ from .coords import (
     LOOKUP_VARS,
     axis_coordinate,
     k_map_of,
+    xi_of,
 )
 from .grid import AXES, Grid
 from .interpolation import (
@@ -395,16 +396,14 @@ class Tables:
         lqb = np.empty(U.shape[0])
         if every:  # the usual case: no copies
             out, source = self._interpolate(U, parallel=True, log_qb=lqb, skip_rough=refine)
-            near = _near_beyond(source, lqb, U[:, 0], self._log_q_max)
         else:
             out = np.full((n, len(LOOKUP_VARS)), np.nan)
             source = np.full(n, Source.INVALID, dtype=np.int8)
-            near = np.zeros(n, dtype=bool)
             if U.shape[0]:
                 out[idx], source[idx] = self._interpolate(
                     U, parallel=True, log_qb=lqb, skip_rough=refine
                 )
-                near[idx] = _near_beyond(source[idx], lqb, U[:, 0], self._log_q_max)
+        near = _near_beyond(source, lqb, U[:, 0], self._log_q_max, idx) if refine else None
         _solve_flagged(flat, out, source, refine=refine, direct=direct, near=near)
         return Lookup(
             *(out[:, j].reshape(shape) for j in range(len(LOOKUP_VARS))),
@@ -466,10 +465,12 @@ class Tables:
             if code == _ROUGH:
                 return None  # solved by the array path
             if code == _BOUNCES:  # just beyond the table's bounce line: the array path
-                lq = float(lqb[0])  # solves it (plain floats: no array overhead here)
-                xi = (U[0, 0] - lq) / (self._log_q_max - lq) if math.isfinite(lq) else 1.0
-                if -BEYOND_LINE_SOLVED <= xi < 0.0:
-                    return None
+                # solves it (plain floats: no array overhead here; NaN, no line: not near)
+                lq = float(lqb[0])
+                if lq < self._log_q_max:
+                    xi = xi_of.py_func(float(U[0, 0]), lq, self._log_q_max)
+                    if -BEYOND_LINE_SOLVED <= xi < 0.0:
+                        return None
         # 0-d views of the fresh result (np.asarray of each scalar took twice as long)
         return Lookup(*map(o[0].__getitem__, _ZERO_D), source=src[0, ...])
 
@@ -568,13 +569,16 @@ BEYOND_LINE_SOLVED: float = 0.05
 
 
 def _near_beyond(
-    source: np.ndarray, log_qb: np.ndarray, log_q: np.ndarray, log_q_max: float
+    source: np.ndarray, log_qb: np.ndarray, log_q: np.ndarray, log_q_max: float, idx: Any
 ) -> np.ndarray:
     """Points flagged ``Source.BOUNCES`` within :data:`BEYOND_LINE_SOLVED` in xi of the
-    table's bounce line (``log_qb``, its log Q at each point; ``log_q``, the points')."""
+    table's bounce line: ``source[idx]`` are the interpolated points, ``log_qb`` the
+    line's log Q at each of them and ``log_q`` theirs (a mask over all of ``source``)."""
+    near = np.zeros(source.size, dtype=bool)
     with np.errstate(invalid="ignore", divide="ignore"):
-        xi = (log_q - log_qb) / (log_q_max - log_qb)
-        return (source == _BOUNCES) & (xi < 0.0) & (xi >= -BEYOND_LINE_SOLVED)
+        xi = xi_of.py_func(log_q, log_qb, log_q_max)  # the formula, uncompiled, on arrays
+        near[idx] = (source[idx] == _BOUNCES) & (xi < 0.0) & (xi >= -BEYOND_LINE_SOLVED)
+    return near
 
 
 def _solve_flagged(
